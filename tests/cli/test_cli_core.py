@@ -158,7 +158,7 @@ def test_wz_seat_refusals_are_one_line(capsys, tmp_path, args, message):
     code, out, err = run(capsys, "wz", "--speeds", "160", "--points", "M", *[str(bad) if a == "BAD" else a for a in args])
     assert code == 2 and out == "" and err.count("\n") == 1 and message in err, err
     if args == ["--index", "nva"]:
-        assert "it needs a seat transmissibility: railride wz --seat FILE gives it" in err
+        assert "it needs a seat transmissibility: --seat FILE of railride wz or railride map gives it" in err
     if args == ["--index", "nvb"]:
         assert err.rstrip().endswith("(and nva with --seat FILE)")
 
@@ -170,11 +170,38 @@ def test_wz_index_nva_with_a_seat_gives_n_va_alone(capsys):
     np.testing.assert_allclose(data["points"]["M"]["nva"], ref["nva"][:, 0], rtol=1e-12)
 
 
-def test_map_refuses_n_va_with_the_reason(capsys):
-    code, out, err = run(capsys, "map", "--index", "nva", "--speeds", "160")
-    assert code == 2 and err.count("\n") == 1 and "(nva: it needs a seat transmissibility" in err
-    code, out, err = run(capsys, "map", "--index", "nvb", "--speeds", "160")
-    assert code == 2 and err.rstrip().endswith("a_v_health (or rq, rc)") and ", nva" not in err
+def test_map_n_va_with_a_seat_equals_wz_at_the_named_points(capsys, tmp_path):
+    """The map's many-position path (a_y from three positions, docs/theory/lateral-comfort.md §6) against wz's
+    three-point path, at B1 and M: the same N_VA to round-off."""
+    out = tmp_path / "m"
+    data = run_json(capsys, "map", "--index", "nva", "--seat", str(SEAT_FILE), "--speeds", "120,160", "--step", "2",
+                    "--out", str(out))
+    assert data["seat"].startswith("seat illustrative cushioned seat") and data["units"]["worst_position_m"] == "m"
+    assert sorted(p.name for p in out.iterdir()) == ["map_nva.csv", "map_nva.png", "map_nva_worst.csv",
+                                                     "railride-manifest.json"]
+    ref = run_json(capsys, "wz", "--index", "nva", "--seat", str(SEAT_FILE), "--speeds", "120,160", "--points", "M,B1")
+    for p in ("M", "B1"):
+        np.testing.assert_allclose(data["worst_per_speed"][f"nva_at_{p}"], ref["points"][p]["nva"], rtol=1e-9)
+    assert max(data["worst_per_speed"]["worst_nva"]) > max(ref["points"]["B1"]["nva"])    # the ends ride worse
+    code, text, _ = run(capsys, "map", "--index", "nva", "--seat", str(SEAT_FILE), "--speeds", "160", "--step", "4",
+                        "--out", str(tmp_path / "t"))
+    assert code == 0 and text.splitlines()[-1].startswith("seat illustrative cushioned seat") and \
+        text.splitlines()[-1].endswith(", standing on the floor at each position")
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--index", "nva"], "--index = nva is invalid: allowed is nva with --seat FILE only (it needs a seat "
+                         "transmissibility: --seat FILE of railride wz or railride map gives it)"),
+    (["--index", "nvb"], "a_v_health (or rq, rc, or nva with --seat FILE)"),
+    (["--index", "wz_rq", "--seat", "SEAT"], "--seat = 'SEAT' is invalid: allowed is only with --index nva (the "
+                                             "map's index is wz_rq, a floor index)"),
+], ids=["nva-without-seat", "unknown", "seat-without-nva"])
+def test_map_seat_refusals_are_one_line(capsys, tmp_path, args, message):
+    args = [str(SEAT_FILE) if a == "SEAT" else a for a in args]
+    code, out, err = run(capsys, "map", *args, "--speeds", "160", "--out", str(tmp_path / "m"))
+    message = message.replace("'SEAT'", repr(str(SEAT_FILE)))
+    assert code == 2 and out == "" and err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "m").exists()
 
 
 def test_speed_is_echoed_as_given(capsys):

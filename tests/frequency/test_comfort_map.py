@@ -167,6 +167,7 @@ def test_the_map_summary_is_its_worst_cell_and_its_worst_table():
     assert d["worst_per_speed"]["worst_wz_rq"] == m.values.max(axis=1).tolist()
     assert d["files"] == list(map_file_names("wz_rq")) and d["folder"] == "out"
     assert d["units"]["value"] == "1" and d["units"]["worst_wz_rq"] == "1" and d["units"]["points"] == "m"
+    assert d["units"]["worst_position_m"] == "m"
     assert "files" not in m.to_dict() and "folder" not in m.to_dict()
     first, points = m.summary_lines(map_file_names("wz_rq"), "out")
     assert first.startswith("wz_rq [-] over 15 positions x 2 speeds") and first.endswith(" to out")

@@ -6,8 +6,10 @@ import pytest
 
 from railride.comfort.seat import AxisTransmissibility, SeatTransmissibility
 from railride.errors import RailrideError
+from railride.frequency.comfort_map import comfort_map
 from railride.frequency.lateral_sweep import lateral_indices
 from railride.frequency.seated import seated_indices
+from railride.frequency.sweep import speed_sweep
 from railride.model.parameters import PAPER_VEHICLE
 from railride.vehicle_file import preset
 
@@ -45,3 +47,28 @@ def test_a_vehicle_without_a_lateral_set_is_refused_in_one_line():
         seated_indices(PAPER_VEHICLE, [160.0], ["M"], SeatTransmissibility.rigid())
     with pytest.raises(RailrideError, match=r"^term = 'nmv' is invalid"):
         seated_indices(preset("paper-lateral"), [160.0], ["M"], SeatTransmissibility.rigid(), terms=("nmv",))
+
+
+def test_the_sweep_engine_gives_n_va_with_a_seat_and_says_why_not_without(coach):
+    """``speed_sweep(..., seat=)`` gives N_VA beside the floor's indices from one pass over the floor PSDs: the
+    same values as ``seated_indices``, and a rigid seat's N_VA is built from the engine's own floor a_YP95."""
+    seat = SeatTransmissibility.rigid()
+    s = speed_sweep(coach, SPEEDS, POINTS, indices=["nva", "a_yp95"], seat=seat)
+    ref, _ = seated_indices(coach, SPEEDS, POINTS, seat)
+    np.testing.assert_allclose(s.indices["nva"], ref["nva"], rtol=1e-12)
+    np.testing.assert_allclose(s.indices["a_yp95"], ref["a_ya95"], rtol=1e-12)
+    assert s.extra["seat"] == seat.describe()
+    with pytest.raises(RailrideError, match=r"^index = 'nva' is invalid: allowed is .*a_v_health \(nva: it needs a "
+                                            r"seat transmissibility, seat=\)$"):
+        speed_sweep(coach, SPEEDS, POINTS, indices=["nva"])
+
+
+def test_the_comfort_map_of_n_va_equals_the_sweep_at_its_named_points(coach):
+    seat = SeatTransmissibility(pan_y=AxisTransmissibility.one_dof(1.5, 0.2))
+    m = comfort_map(coach, SPEEDS, "nva", step_m=3.0, points=("M", "B1"), seat=seat)
+    s = speed_sweep(coach, SPEEDS, POINTS, indices=["nva"], seat=seat)
+    for k, p in enumerate(POINTS):
+        np.testing.assert_allclose(m.point_values[p], s.indices["nva"][:, k], rtol=1e-9)
+    assert m.extra["seat"] == seat.describe() and m.to_dict()["seat"] == seat.describe()
+    with pytest.raises(RailrideError, match=r"\(nva: it needs a seat transmissibility, seat=\)$"):
+        comfort_map(coach, SPEEDS, "nva", step_m=3.0)

@@ -12,21 +12,21 @@ import numpy as np
 from ..comfort.indices import INDICES, SEATED
 from ..comfort.sperling import sperling_weighting
 from ..config import config_to_toml, load_config
-from ..errors import ConfigError, invalid
-from ..io.inputs import MAX_TEXT_BYTES
+from ..errors import invalid
 from ..model.points import point_labels, resolve_point
-from .common import emit, existing_file, note
+from .common import emit, note
 from .types import (
     INDEX_CHOICES,
     POINT_HELP,
-    SEAT_NEEDED,
     bending_option,
     config_option,
     format_options,
     grid_options,
     index_option,
+    load_seat,
     method_option,
     points_option,
+    seat_option,
     speed_option,
     speeds_option,
     track_option,
@@ -110,10 +110,8 @@ def modes_cmd(config_path, bending_frequency, plot_path, as_json, as_csv):
 @index_option("all", f"Indices to give, a comma list of {', '.join(INDEX_CHOICES)}, or all (the lateral ones, "
                      "from wz_rq_y on, for a vehicle with a lateral set: the default coach has one); the EN 12299 / "
                      f"ISO 2631-1 ones are predicted from the PSDs. {', '.join(SEATED)} (seated) comes with --seat.")
-@click.option("--seat", "seat_path", type=click.Path(dir_okay=True, path_type=str), default=None,
-              callback=existing_file("seat file", MAX_TEXT_BYTES, ConfigError),
-              help="Seat transmissibility TOML (seat pan z, y and backrest x from the floor: tables, one-DOF forms "
-                   "or rigid): adds EN 12299's seated N_VA at every point, the seat standing on the floor there.")
+@seat_option("Seat transmissibility TOML (seat pan z, y and backrest x from the floor: tables, one-DOF forms or "
+             "rigid): adds EN 12299's seated N_VA at every point, the seat standing on the floor there.")
 @format_options
 def wz_cmd(config_path, bending_frequency, track, speeds, points, method, index, seat_path, as_json, as_csv):
     """Sperling Wz (RQ, RC) and the EN 12299 / ISO 2631-1 indices over speed, both planes.
@@ -140,29 +138,18 @@ def wz_cmd(config_path, bending_frequency, track, speeds, points, method, index,
     from ..frequency.sweep import QUANTITIES, speed_sweep
 
     cfg = load_config(config_path, bending_frequency, track)
-    seat = None
-    if seat_path is not None:
-        from ..comfort.seat import read_seat
-
-        seat = read_seat(seat_path)
-    seated = [q for q in index if q in SEATED]
-    if seated and seat is None:
-        raise invalid("--index", ", ".join(seated), "", f"{', '.join(seated)} with --seat FILE only ({SEAT_NEEDED})")
+    seat = load_seat(seat_path, index)
     spec = cfg.track
     note(getattr(spec, "conversion", ""))
     index = vehicle_indices([q for q in index if q not in SEATED], cfg.vehicle, spec)
+    if seat is not None:
+        index = [*index, *SEATED]
     labels = point_labels(cfg.vehicle, points)
-    result = speed_sweep(cfg.vehicle, speeds, labels, spec, method, indices=[q for q in index if q not in QUANTITIES])
+    result = speed_sweep(cfg.vehicle, speeds, labels, spec, method, indices=[q for q in index if q not in QUANTITIES],
+                         seat=seat)
     lines = result.summary_lines(index, getattr(spec, "reading", "railride"))
     extra = {}
     if seat is not None:
-        import dataclasses
-
-        from ..frequency.seated import seated_indices
-
-        values, _ = seated_indices(cfg.vehicle, result.speeds_kmh, labels, seat, spec, terms=SEATED)
-        result = dataclasses.replace(result, indices={**result.indices, **values})
-        index = [*index, *SEATED]
         lines.append(f"seated ({seat.describe()}; the seat on the floor at each point, not loading it): "
                      + "; ".join(f"{INDICES[q].column} = {INDICES[q].description}" for q in SEATED))
         extra["seat"] = seat.describe()

@@ -11,16 +11,18 @@ import click
 from ..config import load_config
 from .common import emit
 from .types import (
-    INDEX,
     INDEX_CHOICES,
+    MAP_INDEX,
     bending_option,
     config_option,
     dpi_option,
     format_options,
     index_option,
+    load_seat,
     method_option,
     number_type,
     points_option,
+    seat_option,
     speeds_option,
     split_names,
     track_option,
@@ -34,7 +36,7 @@ __all__ = ["COMMANDS", "map_cmd"]
 @bending_option
 @index_option("wz_rq", f"One of {', '.join(INDEX_CHOICES)} (the EN 12299 / ISO 2631-1 ones predicted from the PSDs; "
                        "the lateral ones, from wz_rq_y on, need a vehicle with a lateral set: the default coach has "
-                       "one).", INDEX)
+                       "one), or nva (EN 12299's seated N_VA) with --seat.", MAP_INDEX)
 @speeds_option("20:250:1")
 @click.option("--step", type=number_type("step", "m"), default="0.25", show_default=True,
               help="Spacing of the positions along the carbody [m], from the rear end to the front end.")
@@ -44,8 +46,11 @@ __all__ = ["COMMANDS", "map_cmd"]
 @dpi_option("150")
 @click.option("--out", "out", type=str, required=True,
               help="Output folder (files replaced only if railride wrote them, railride-manifest.json).")
+@seat_option("Seat transmissibility TOML (as for railride wz): with --index nva, EN 12299's seated N_VA of a seat "
+             "standing on the floor at each position in turn.")
 @format_options
-def map_cmd(config_path, bending_frequency, index, speeds, step, points, track, method, dpi, out, as_json, as_csv):
+def map_cmd(config_path, bending_frequency, index, speeds, step, points, track, method, dpi, out, seat_path, as_json,
+            as_csv):
     """A comfort index over carbody position x speed: CSV, worst position per speed, PNG heat map."""
     from ..frequency.comfort_map import comfort_map, map_file_names, map_positions
     from ..io.outputs import OutputWriter, check_folder
@@ -53,6 +58,11 @@ def map_cmd(config_path, bending_frequency, index, speeds, step, points, track, 
     from ..model.points import resolve_point
 
     cfg = load_config(config_path, bending_frequency, track)
+    seat = load_seat(seat_path, index) if index == "nva" or seat_path is None else None
+    if seat_path is not None and seat is None:
+        from ..errors import invalid
+
+        raise invalid("--seat", repr(seat_path), "", f"only with --index nva (the map's index is {index}, a floor index)")
     points = split_names(points)
     for p in points:
         resolve_point(cfg.vehicle, p)
@@ -62,7 +72,7 @@ def map_cmd(config_path, bending_frequency, index, speeds, step, points, track, 
     with OutputWriter(out) as writer:   # a refusal or failure from here on removes a folder it created
         writer.preflight(files)
         result = comfort_map(cfg.vehicle, speeds, index, positions_m=positions, points=points, track=cfg.track,
-                             method=method)
+                             method=method, seat=seat)
         writer.add(files[0], csv_bytes(result.to_pandas()))
         writer.add(files[1], csv_bytes(result.worst_table()))
         writer.add_figure(files[2], result.plot(), dpi=dpi)

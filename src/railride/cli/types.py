@@ -24,8 +24,8 @@ from ..ranges import parse_list, parse_number, parse_speed, parse_speeds
 from .common import existing_file
 
 __all__ = ["Parsed", "number_type", "integer_type", "number_list", "SPEEDS", "SPEED", "METHOD", "INDICES", "INDEX",
-           "DPI", "FORMATS", "INDEX_CHOICES", "SEAT_NEEDED", "parse_indices", "vehicle_indices", "parse_method",
-           "parse_names", "split_names", "speeds_option", "speed_option", "points_option", "index_option",
+           "MAP_INDEX", "DPI", "FORMATS", "INDEX_CHOICES", "SEAT_NEEDED", "seat_option", "load_seat", "parse_indices",
+           "vehicle_indices", "parse_method", "parse_names", "split_names", "speeds_option", "speed_option", "points_option", "index_option",
            "dpi_option", "fs_option", "grid_options", "format_options", "TRACK_HELP",
            "POINT_HELP"]
 
@@ -108,10 +108,55 @@ INDEX_CHOICES = VERTICAL + LATERAL
 """Every index ``railride wz --index`` and ``railride map --index`` accept: the index registry's keys
 (:data:`railride.comfort.indices.INDICES`, which also gives each one's description); the lateral ones
 (:data:`railride.comfort.indices.LATERAL`) need a vehicle with a lateral set. The seated N_VA
-(:data:`railride.comfort.indices.SEATED`) is not among them: it needs a seat, ``railride wz --seat FILE``."""
+(:data:`railride.comfort.indices.SEATED`) is not among them: it needs a seat, ``--seat FILE`` of
+``railride wz`` and ``railride map``."""
 
-SEAT_NEEDED = "it needs a seat transmissibility: railride wz --seat FILE gives it"
+SEAT_NEEDED = "it needs a seat transmissibility: --seat FILE of railride wz or railride map gives it"
 """Why ``--index nva`` is refused (N_VA needs the seat pan's and backrest's accelerations)."""
+
+
+def seat_option(help):
+    """``--seat FILE``: a seat transmissibility TOML (:func:`railride.comfort.seat.read_seat`), checked to be a
+    readable file while the arguments are parsed; :func:`load_seat` reads it.
+
+    Parameters
+    ----------
+    help : str
+        The option's help.
+    """
+    return click.option("--seat", "seat_path", type=click.Path(dir_okay=True, path_type=str), default=None,
+                        callback=existing_file("seat file", MAX_TEXT_BYTES, ConfigError), help=help)
+
+
+def load_seat(seat_path, index):
+    """The seat of ``--seat`` (None without one); a seated index (``nva``) asked without a seat is refused in one
+    line (:data:`SEAT_NEEDED`).
+
+    Parameters
+    ----------
+    seat_path : str or None
+        ``--seat``.
+    index : str or list of str
+        ``--index``.
+
+    Returns
+    -------
+    SeatTransmissibility or None
+
+    Examples
+    --------
+    >>> load_seat(None, ["wz_rq"]) is None
+    True
+    """
+    names = [index] if isinstance(index, str) else list(index)
+    seated = [q for q in names if q in SEATED]
+    if seat_path is None:
+        if seated:
+            raise invalid("--index", ", ".join(seated), "", f"{', '.join(seated)} with --seat FILE only ({SEAT_NEEDED})")
+        return None
+    from ..comfort.seat import read_seat
+
+    return read_seat(seat_path)
 
 
 def vehicle_indices(index, vehicle, track):
@@ -176,16 +221,21 @@ def parse_indices(text):
     return [q for q in INDEX_CHOICES if q in names] + [q for q in SEATED if q in names]
 
 
-def _one_index(text):
+def _one_index(text, seated=False):
     """One index by its key, an alias (``rq``, ``rc``) or its column (:func:`railride.comfort.indices.comfort_index`);
-    the seated one is refused (:data:`SEAT_NEEDED`)."""
+    the seated one is refused (:data:`SEAT_NEEDED`) unless ``seated`` (the command then needs ``--seat``)."""
     try:
         key = comfort_index(text).key
     except ValueError:
-        raise invalid("index", repr(str(text)), "", f"one of {', '.join(INDEX_CHOICES)} (or rq, rc)") from None
-    if key in SEATED:
+        extra = f", or {', '.join(SEATED)} with --seat FILE" if seated else ""
+        raise invalid("index", repr(str(text)), "", f"one of {', '.join(INDEX_CHOICES)} (or rq, rc{extra})") from None
+    if key in SEATED and not seated:
         raise invalid("index", repr(str(text)), "", f"one of {', '.join(INDEX_CHOICES)} ({key}: {SEAT_NEEDED})")
     return key
+
+
+def _map_index(text):
+    return _one_index(text, seated=True)
 
 
 def split_names(text):
@@ -240,6 +290,8 @@ INDICES = Parsed("indices", parse_indices)
 """A comma list of indices, or all."""
 INDEX = Parsed("index", _one_index)
 """One index of :data:`INDEX_CHOICES`."""
+MAP_INDEX = Parsed("index", _map_index)
+"""One index of :data:`INDEX_CHOICES`, or a seated one (``nva``: the command needs ``--seat``, :func:`load_seat`)."""
 DPI = Parsed("dpi", _dpi)
 """Resolution [dots per inch], :func:`railride.paper.reproduction.validate_dpi`."""
 FORMATS = Parsed("formats", _formats)

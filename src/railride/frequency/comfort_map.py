@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..comfort.indices import comfort_index
+from ..comfort.indices import SEATED, comfort_index
 from ..comfort.predicted import (
     indices_from_moments,
     weighting_power,
@@ -81,7 +81,7 @@ class ComfortMap:
     values : ndarray, shape (nv, nx)
         The index, in the unit ``unit``.
     index : str
-        One of :data:`railride.frequency.sweep.ALL_QUANTITIES`.
+        One of :data:`railride.frequency.sweep.ALL_QUANTITIES`, or ``nva`` with a seat.
     unit : str
     points : dict of str to float
         Named points (``M``, ``B1``, ``B2``, ``x=…``) and their positions [m].
@@ -91,7 +91,7 @@ class ComfortMap:
         Track spectrum name and Wz form.
     bending_frequency_hz : float
     extra : dict
-        ``{"solver": ..., "n_frequencies": ...}``.
+        ``{"solver": ..., "n_frequencies": ...}`` and, for ``nva``, ``"seat"`` (the seat's description).
     """
 
     speeds_kmh: np.ndarray
@@ -167,13 +167,16 @@ class ComfortMap:
         out = {"index": self.index, "unit": self.unit, "track": self.track, "method": self.method,
                "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size), "points": self.points,
                "worst": {"speed_kmh": v, "position_m": x, "value": value}}
+        if "seat" in self.extra:
+            out["seat"] = self.extra["seat"]
         if files is not None:
             out["files"] = list(files)
         if folder is not None:
             out["folder"] = str(folder)
         out["worst_per_speed"] = worst.to_dict(orient="list")
         out["units"] = {"positions": DIMENSIONLESS, "speeds": DIMENSIONLESS, "points": "m", "value": self.unit,
-                        **{c: self.unit for c in worst.columns if c.startswith("worst_") or "_at_" in c}}
+                        **{c: self.unit for c in worst.columns if c.startswith("worst_") or "_at_" in c},
+                        "worst_position_m": "m"}
         return out
 
     def summary_lines(self, files=(), folder=None):
@@ -195,7 +198,8 @@ class ComfortMap:
         return [f"{self.index} [{unit_text(self.unit)}] over {self.positions_m.size} positions x "
                 f"{self.speeds_kmh.size} speeds, track {self.track}: worst {value:.4g} at x = {x:.4g} m, "
                 f"{v:g} km/h{wrote}",
-                "named points: " + ", ".join(f"{k} x = {p:.4g} m" for k, p in self.points.items())]
+                "named points: " + ", ".join(f"{k} x = {p:.4g} m" for k, p in self.points.items())] + \
+            ([f"{self.extra['seat']}, standing on the floor at each position"] if "seat" in self.extra else [])
 
     def to_xarray(self):
         """:class:`xarray.DataArray` over (speed_kmh, position_m); named points in ``attrs``."""
@@ -290,7 +294,7 @@ def _pairs(m):
 
 
 def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_STEP_M, points=("B2", "M", "B1"),
-                track="low", method="paper", engine="auto") -> ComfortMap:
+                track="low", method="paper", engine="auto", seat=None) -> ComfortMap:
     """An index over carbody position × speed, one evaluation per speed for all positions (module notes).
 
     Parameters
@@ -316,6 +320,10 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
         Wz form.
     engine : {"auto", "batched", "modal"}
         Solver of the receptances.
+    seat : SeatTransmissibility, optional
+        A seat on the floor at every position (:class:`railride.comfort.seat.SeatTransmissibility`): then
+        ``index`` may be ``"nva"``, EN 12299's seated N_VA (docs/theory/lateral-comfort.md §5), a seat
+        placed at each position in turn.
 
     Returns
     -------
@@ -329,8 +337,10 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
     ((2, 28), ['B1', 'B2', 'M'])
     """
     q = str(index).lower()
-    if q not in ALL_QUANTITIES:
-        raise invalid("index", repr(index), "", ", ".join(ALL_QUANTITIES))
+    allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
+    if q not in allowed:
+        why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
+        raise invalid("index", repr(index), "", ", ".join(allowed) + why)
     labels, named_x, named_rows = point_rows(params, list(points)) if len(points) else ((), (), None)
     named = dict(zip(labels, (float(x) for x in named_x)))
     if positions_m is None:
@@ -342,14 +352,15 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
                           f"positions")
         for x in xs:
             resolve_point(params, float(x))
-    eng = SweepEngine(speeds_kmh, ["M"], track, method, [q], engine)
-    if q in LATERAL_QUANTITIES:                       # the lateral plane's own engine (frequency.lateral_sweep)
+    eng = SweepEngine(speeds_kmh, ["M"], track, method, [q], engine, seat)
+    if q in LATERAL_QUANTITIES + SEATED:              # the lateral plane's own engine (frequency.lateral_sweep)
         spots = [f"x={float(x)!r}" for x in xs] + [f"x={x!r}" for x in named.values()]
-        values, n_freq = lateral_indices(params, eng.speeds_kmh, spots, track, eng.method, (q,))
+        values, n_freq = lateral_indices(params, eng.speeds_kmh, spots, track, eng.method, (q,), seat=seat)
         values = values[q]
+        extra = {"solver": "lateral", "n_frequencies": n_freq, **({"seat": seat.describe()} if q in SEATED else {})}
         return ComfortMap(eng.speeds_kmh.copy(), xs, values[:, :xs.size], q, comfort_index(q).unit, named,
                           {k: values[:, xs.size + i] for i, k in enumerate(named)}, eng.track.name, eng.method,
-                          params.bending_frequency, {"solver": "lateral", "n_frequencies": n_freq})
+                          params.bending_frequency, extra)
     rows = point_rows(params, [float(x) for x in xs])[2]
     if named_rows is not None:
         rows = np.vstack([rows, named_rows])

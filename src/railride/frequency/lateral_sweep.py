@@ -32,7 +32,7 @@ from .._validate import speeds_to_ms
 from ..comfort.indices import LATERAL
 from ..comfort.predicted import IntervalKernel
 from ..comfort.sperling import sperling_rc_y, sperling_rq_y, wz_kernel
-from ..comfort.three_axis import THREE_AXIS_INDICES, three_axis_indices
+from ..comfort.three_axis import SEATED_TERMS, THREE_AXIS_INDICES, seated_comfort, three_axis_indices
 from ..errors import ParameterError, invalid
 from ..model.assembly import assemble
 from ..model.matrices import state_space
@@ -150,8 +150,8 @@ def lateral_plans(vehicle, speeds_kmh, system=None):
 
 
 def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", quantities=LATERAL_QUANTITIES,
-                    gravity=True, plan=None):
-    """The lateral plane's indices at floor points over speed (module notes).
+                    gravity=True, plan=None, seat=None):
+    """The lateral plane's indices at floor points over speed (module notes), and N_VA with a seat.
 
     Many points of the centre line (a comfort map's positions) on a carbody without lateral FE modes take the
     lateral PSD from three points: a rigid carbody's floor acceleration is affine in x in each channel,
@@ -173,11 +173,16 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
     method : {"paper", "rms"}
         The Wz form (docs/theory/wz-forms.md).
     quantities : sequence of str
-        Any of :data:`LATERAL_QUANTITIES`.
+        Any of :data:`LATERAL_QUANTITIES` and, with ``seat``, of
+        :data:`railride.comfort.three_axis.SEATED_TERMS` (``nva`` and its four percentiles).
     gravity : bool
         Whether the lateral acceleration includes ``g φ`` (a floor-fixed accelerometer's reading).
     plan : FrequencyPlan, optional
         :func:`lateral_plan` of this vehicle and these speeds, if already made.
+    seat : SeatTransmissibility, optional
+        A seat standing on the floor at every point (:class:`railride.comfort.seat.SeatTransmissibility`):
+        its pan and backrest PSDs are ``|T|²`` times the floor's, in the same block loop as the floor's
+        indices (:func:`railride.comfort.three_axis.seated_comfort`, docs/theory/lateral-comfort.md §5).
 
     Returns
     -------
@@ -194,19 +199,23 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
     (['nmv', 'wz_rq_y'], (1, 1))
     """
     names = tuple(str(q).lower() for q in quantities)
+    allowed = LATERAL_QUANTITIES + (SEATED_TERMS if seat is not None else ())
     for q in names:
-        if q not in LATERAL_QUANTITIES:
-            raise invalid("index", repr(q), "", ", ".join(LATERAL_QUANTITIES))
+        if q not in allowed:
+            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED_TERMS else ""
+            raise invalid("index", repr(q), "", ", ".join(allowed) + why)
     if not names:
         return {}, 0
     system = _lateral(vehicle, names[0])
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     groups = [(plan, np.arange(speeds.size))] if plan is not None else lateral_plans(vehicle, speeds, system)
     three = tuple(q for q in names if q in THREE_AXIS_INDICES)
+    seated = tuple(q for q in names if q in SEATED_TERMS and q not in LATERAL_QUANTITIES)
     out = {q: np.empty((speeds.size, len(points))) for q in names}
     for group, idx in groups:
         f, sl, wz_w, rms_w = group.grid()
-        for block, gy, gz, gx in _floor_psds(vehicle, system, speeds[idx], points, track, f, gravity, bool(three)):
+        for block, gy, gz, gx in _floor_psds(vehicle, system, speeds[idx], points, track, f, gravity,
+                                             bool(three or seated)):
             rows = idx[block]
             for q in names:
                 if q in _WEIGHTINGS:
@@ -215,6 +224,9 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
                     out[q][rows] = np.sqrt(2.0 * np.tensordot(rms_w, gy, axes=(0, 0)))
             if three:
                 for q, v in three_axis_indices(f, gx, gy, gz, rms_w, three, kernel=_kernel(group)).items():
+                    out[q][rows] = v
+            if seated:
+                for q, v in seated_comfort(f, gx, gy, gz, seat, rms_w, seated, kernel=_kernel(group)).items():
                     out[q][rows] = v
     return out, max(group.n_frequencies for group, _ in groups)
 

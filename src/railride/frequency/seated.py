@@ -1,8 +1,9 @@
 """N_VA over speed: EN 12299's seated mean comfort at floor points, through a seat's transmissibility.
 
-The floor PSDs are those the lateral plane's indices use (:mod:`railride.frequency.lateral_sweep`, computed by
-its own code), on the same frequency plans (:func:`~railride.frequency.lateral_sweep.lateral_plans`) and the
-same interval kernels:
+N_VA is one of the lateral plane's indices given a seat: :func:`seated_indices` is
+:func:`railride.frequency.lateral_sweep.lateral_indices` with ``seat=``, which takes the floor PSDs of the
+floor's indices, on the same frequency plans (:func:`~railride.frequency.lateral_sweep.lateral_plans`) and the
+same interval kernels, in the same block loop:
 the lateral ``a_y`` with the gravity term ``g φ`` and the vertical ``a_z`` of
 :func:`railride.frequency.lateral.floor_psd_sweep`, and the longitudinal ``a_x`` of
 :func:`~railride.frequency.lateral_sweep.longitudinal_psd`. A seat
@@ -10,19 +11,17 @@ the lateral ``a_y`` with the gravity term ``g φ`` and the vertical ``a_z`` of
 :func:`railride.comfort.three_axis.seated_comfort` forms N_VA and its terms (docs/theory/lateral-comfort.md
 §5). The seat is taken at the floor point (its position) and does not load the floor.
 
-Without a seat there is no N_VA: the sweep engine does not evaluate it (it is not among
-:data:`railride.frequency.sweep.ALL_QUANTITIES`), and ``railride wz`` says why
-(:data:`railride.comfort.three_axis.NVA_ABSENT`) unless ``--seat FILE`` is given.
+Without a seat there is no N_VA: the sweep engine evaluates it only when given one
+(``SweepEngine(..., seat=)``, ``speed_sweep``, ``comfort_map``; ``railride wz``, ``map``, ``study`` and
+``optimize`` with ``--seat FILE``), and otherwise says why (:data:`railride.comfort.three_axis.NVA_ABSENT`).
 """
 
 from __future__ import annotations
 
-import numpy as np
-
-from ..comfort.three_axis import SEATED_TERMS, seated_comfort
+from ..comfort.three_axis import SEATED_TERMS
 from ..errors import ParameterError, invalid
 from ..model.vehicle import as_vehicle
-from .lateral_sweep import _floor_psds, _kernel, lateral_plans
+from .lateral_sweep import lateral_indices
 
 __all__ = ["seated_indices"]
 
@@ -76,13 +75,4 @@ def seated_indices(vehicle, speeds_kmh, points, seat, track="low", terms=SEATED_
     for q in names:
         if q not in SEATED_TERMS:
             raise invalid("term", repr(q), "", ", ".join(SEATED_TERMS))
-    speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
-    system = v.lateral_system()
-    groups = [(plan, np.arange(speeds.size))] if plan is not None else lateral_plans(v, speeds, system)
-    out = {q: np.empty((speeds.size, len(points))) for q in names}
-    for group, idx in groups:
-        f, _, _, rms_w = group.grid()
-        for block, gy, gz, gx in _floor_psds(v, system, speeds[idx], points, track, f, gravity, True):
-            for q, value in seated_comfort(f, gx, gy, gz, seat, rms_w, names, kernel=_kernel(group)).items():
-                out[q][idx[block]] = value
-    return out, max(group.n_frequencies for group, _ in groups)
+    return lateral_indices(v, speeds_kmh, points, track, quantities=names, gravity=gravity, plan=plan, seat=seat)

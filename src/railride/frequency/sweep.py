@@ -26,7 +26,7 @@ import numpy as np
 from .._validate import speeds_to_ms, validate_speeds
 from ..caching import BoundedCache
 from ..comfort.indices import LATERAL as LATERAL_QUANTITIES
-from ..comfort.indices import WZ_FORMS, comfort_index
+from ..comfort.indices import SEATED, WZ_FORMS, comfort_index
 from ..comfort.predicted import (
     INDICES,
     IntervalKernel,
@@ -389,16 +389,18 @@ _TABLE_VALUES = 500_000
 speeds (thousands) are rebuilt per set in blocks, so the cost stays linear in speeds."""
 
 
-def _check_common(speeds_kmh, points, track, method, quantities, solver):
+def _check_common(speeds_kmh, points, track, method, quantities, solver, seat=None):
     speeds = validate_speeds(speeds_kmh)
     if str(method).lower() not in SPECTRAL_WZ_METHODS:
         raise invalid("method", repr(method), "", "'paper' or 'rms'")
     qs = tuple(str(q).lower() for q in quantities)
     if not qs:
         raise invalid("quantities", "[]", "", f"one or more of {', '.join(ALL_QUANTITIES)}")
+    allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
     for q in qs:
-        if q not in ALL_QUANTITIES:
-            raise invalid("quantity", repr(q), "", ", ".join(ALL_QUANTITIES))
+        if q not in allowed:
+            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
+            raise invalid("quantity", repr(q), "", ", ".join(allowed) + why)
     pts = tuple(points)
     if not pts:
         raise invalid("points", "[]", "", "one or more of M, B1, B2, x=METRES")
@@ -514,6 +516,10 @@ class SweepEngine:
         Any of :data:`ALL_QUANTITIES`, in the order of the output's last axis.
     solver : {"auto", "batched", "modal"}
         See :func:`railride.frequency.solvers.make_solver`.
+    seat : SeatTransmissibility, optional
+        A seat on the floor at every point: ``nva`` (EN 12299's seated N_VA) may then be among
+        ``quantities``, evaluated with the lateral plane's indices
+        (:func:`railride.frequency.lateral_sweep.lateral_indices`).
 
     Examples
     --------
@@ -525,12 +531,13 @@ class SweepEngine:
     """
 
     def __init__(self, speeds_kmh, points=("M", "B1", "B2"), track="low", method="paper", quantities=QUANTITIES,
-                 solver="auto"):
+                 solver="auto", seat=None):
         self.speeds_kmh, self.points, self.track, self.method, self.quantities, self.solver = _check_common(
-            speeds_kmh, points, track, method, quantities, solver)
+            speeds_kmh, points, track, method, quantities, solver, seat)
+        self.seat = seat
         self._v = self.speeds_kmh / 3.6
         self._track_input = track                                         # the lateral plane takes every channel
-        self._lat = tuple(q for q in self.quantities if q in LATERAL_QUANTITIES)   # the lateral plane's indices
+        self._lat = tuple(q for q in self.quantities if q in LATERAL_QUANTITIES + SEATED)   # the lateral plane's
         self._std = tuple(q for q in self.quantities if q in INDICES)     # EN 12299 / ISO 2631-1 indices
         self._rms = "rms" in self.quantities or bool(self._std)           # the plan's RMS bands
         self._wz = tuple(q for q in self.quantities if q in ("wz_rq", "wz_rc"))
@@ -691,7 +698,7 @@ class SweepEngine:
         from .lateral_sweep import lateral_indices
 
         values, n_freq = lateral_indices(params, self.speeds_kmh, self.points, self._track_input, self.method,
-                                         self._lat)
+                                         self._lat, seat=self.seat)
         out = np.full((self.speeds_kmh.size, len(self.points), len(self.quantities)), np.nan)
         for k, q in enumerate(self.quantities):
             if q in values:
@@ -724,6 +731,8 @@ class SweepEngine:
         labels = tuple(resolve_floor_point(params, p)[0] if _has_y(p) else resolve_point(params, p)[0]
                        for p in self.points)
         extra = {"solver": solver, "n_frequencies": n_freq}
+        if self.seat is not None and any(q in SEATED for q in self.quantities):
+            extra["seat"] = self.seat.describe()
         if self._lat:
             from .lateral import LATERAL_CHANNELS, channel_spectra
 
@@ -738,7 +747,7 @@ class SweepEngine:
 
 
 def speed_sweep(params, speeds_kmh, points=("M", "B1", "B2"), track="low", method="paper",
-                frequency_hz=None, damped=True, engine="auto", indices=()) -> SpeedSweep:
+                frequency_hz=None, damped=True, engine="auto", indices=(), seat=None) -> SpeedSweep:
     """Wz (RQ and RC) and RMS acceleration at carbody points over speed.
 
     Parameters
@@ -766,12 +775,15 @@ def speed_sweep(params, speeds_kmh, points=("M", "B1", "B2"), track="low", metho
         Indices to evaluate as well, in ``SpeedSweep.indices``: the EN 12299 / ISO 2631-1 vertical indices
         of :data:`railride.comfort.predicted.INDICES` (docs/theory/predicted-comfort.md) and, for a vehicle with
         a lateral set, the lateral plane's (:data:`railride.frequency.lateral_sweep.LATERAL_QUANTITIES`,
-        docs/theory/lateral-comfort.md).
+        docs/theory/lateral-comfort.md) and, with ``seat``, ``nva``.
+    seat : SeatTransmissibility, optional
+        A seat on the floor at every point (:class:`railride.comfort.seat.SeatTransmissibility`): ``nva``,
+        EN 12299's seated N_VA, may then be among ``indices`` (docs/theory/lateral-comfort.md §5).
 
     Returns
     -------
     SpeedSweep
-        ``extra`` names the solver and the number of frequencies.
+        ``extra`` names the solver, the number of frequencies and, with a seat, the seat.
 
     Examples
     --------
@@ -781,8 +793,10 @@ def speed_sweep(params, speeds_kmh, points=("M", "B1", "B2"), track="low", metho
     (True, 'modal')
     """
     extra = tuple(str(q).lower() for q in indices)
+    allowed = INDICES + LATERAL_QUANTITIES + (SEATED if seat is not None else ())
     for q in extra:
-        if q not in INDICES + LATERAL_QUANTITIES:
-            raise invalid("index", repr(q), "", ", ".join(INDICES + LATERAL_QUANTITIES))
-    return SweepEngine(speeds_kmh, points, track, method, QUANTITIES + extra, solver=engine).sweep(
+        if q not in allowed:
+            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
+            raise invalid("index", repr(q), "", ", ".join(allowed) + why)
+    return SweepEngine(speeds_kmh, points, track, method, QUANTITIES + extra, solver=engine, seat=seat).sweep(
         params, frequency_hz, damped)
