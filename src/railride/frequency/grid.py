@@ -481,7 +481,9 @@ class SegmentedPlan:
             rms_w[start:start + n + 1] += gregory_weights(n + 1, (hi - lo) / n)
             starts.append(start)
             start += n
-        f = np.concatenate(parts)
+        # on the dyadic lattice of 2⁻³⁶ Hz (1.5e-11 Hz): a point two plans share is the same number in both, however
+        # its segment's ends made it, so their union takes it once (lateral_sweep)
+        f = np.round(np.concatenate(parts) * _DYADIC) / _DYADIC
         b_lo, b_hi = WZ_BAND_HZ
         i0, i1 = self.edges.index(b_lo), self.edges.index(b_hi)
         sl = slice(starts[i0], starts[i1 - 1] + self.intervals[i1 - 1] + 1)
@@ -491,6 +493,10 @@ class SegmentedPlan:
             n = self.intervals[k]
             wz_w[a:a + n + 1] += gregory_weights(n + 1, (self.edges[k + 1] - self.edges[k]) / n)
         return f, sl, wz_w, rms_w
+
+
+_DYADIC = 2.0**36
+"""Frequencies of a segmented plan are multiples of ``1/_DYADIC`` Hz (exact in binary floating point)."""
 
 
 def _base_step(span, speed_ms):

@@ -817,12 +817,33 @@ def floor_psd_sweep(vehicle, speeds_kmh, points=("M", "B1", "B2"), track="low", 
                 h = {c: np.einsum("fpi,fi->fp", cw, r.channel(c)) for c in chans}
                 out[:, k] += _channel_psd(h, autos, cross, w, sp)
         else:
-            out += _split_psd(s, rows, f, speeds, chans, autos, cross)
+            out += _split_psd(s, _split_factors(s, rows, f, chans), speeds, autos, cross)
     return FloorSweep(f, speeds * 3.6, rows.points, rows.x_m, rows.y_m, direction, tuple(names), out, engine)
 
 
-def _split_psd(s, rows, f, speeds, chans, autos, cross):
-    """The split engine (module notes): the PSD of the lateral channels at every speed, shape ``(nf, nv, npts)``."""
+@dataclass(frozen=True, eq=False)
+class _SplitFactors:
+    """The split engine's speed-free part on a grid (module notes), frequency axis first: what
+    :func:`_split_psd` needs per frequency, so a grid nested in another takes its rows (:meth:`take`)."""
+
+    f: np.ndarray           # (nf,) [Hz]
+    lam: np.ndarray         # (nf, p) eigenvalues of G W
+    LtT: np.ndarray         # (nf, p, npts)
+    Mm: np.ndarray          # (nf, 2 nw, nch q): the phasors' and τ-phasors' rows of the outputs and T⁻¹ a
+    bad: np.ndarray         # (nf,) bool: ill-conditioned T, solved directly
+    cw: np.ndarray          # (nf, npts, n) the floor rows
+    chans: tuple
+    npts: int
+
+    def take(self, index):
+        """The factors at ``f[index]``."""
+        return _SplitFactors(self.f[index], self.lam[index], self.LtT[index], self.Mm[index], self.bad[index],
+                             self.cw[index], self.chans, self.npts)
+
+
+def _split_factors(s, rows, f, chans):
+    """The speed-free part of the split engine on ``f`` (module notes): ``Z0⁻¹``, the eigen-decomposition of
+    ``G W`` and the rows the phasors multiply."""
     w = 2 * np.pi * f
     nf, n, npts = f.size, s.n_dof, rows.c2.shape[0]
     Cc, Dc = s.C_creep, s.input_creep_damping
@@ -842,11 +863,10 @@ def _split_psd(s, rows, f, speeds, chans, autos, cross):
     Ti = np.linalg.inv(T)
     bad = np.linalg.norm(T, 1, axis=(1, 2)) * np.linalg.norm(Ti, 1, axis=(1, 2)) > MAX_EIGEN_CONDITION
     bad |= ~np.all(np.isfinite(lam), axis=1)
-    if np.any(bad):     # solved directly below; keep the well-conditioned ones' arrays finite
+    if np.any(bad):     # solved directly in _split_psd; keep the well-conditioned ones' arrays finite
         T[bad], Ti[bad], lam[bad] = np.eye(p), np.eye(p), 0.0
     LtT = np.swapaxes(Ly @ Wc @ T, 1, 2)                              # (nf, p, npts)
     R0, R1 = Ti @ YF[:, P, :], Ti @ (G @ Dw)                          # T⁻¹ a = (R0 + τ R1) u
-    q = npts + p
     blocks = []
     for c in chans:
         cols = np.arange(0 if c == "alignment" else 1, s.n_inputs, 2)
@@ -855,6 +875,17 @@ def _split_psd(s, rows, f, speeds, chans, autos, cross):
         low = np.concatenate([A1[:, :, cols], R1[:, :, cols]], axis=1) * scale
         blocks.append(np.concatenate([top, low], axis=2))              # (nf, q, 2 nw): (e, τ e)
     Mm = np.ascontiguousarray(np.swapaxes(np.concatenate(blocks, axis=1), 1, 2))   # (nf, 2 nw, nch q)
+    return _SplitFactors(f, lam, LtT, Mm, bad, cw, tuple(chans), npts)
+
+
+def _split_psd(s, factors, speeds, autos, cross):
+    """The split engine (module notes): the PSD of the lateral channels at every speed, shape ``(nf, nv, npts)``,
+    from the speed-free :func:`_split_factors` and a diagonal per speed."""
+    f, lam, LtT, Mm, bad, chans, npts = (factors.f, factors.lam, factors.LtT, factors.Mm, factors.bad,
+                                         factors.chans, factors.npts)
+    w = 2 * np.pi * f
+    nf, p = f.size, lam.shape[1]
+    q = npts + p
     nw, nch = s.input_positions.size, len(chans)
     # a pair of wheelsets at ±x shares one exponential: e(-x) = conj(e(x))
     x = s.input_positions
@@ -872,7 +903,7 @@ def _split_psd(s, rows, f, speeds, chans, autos, cross):
         beta = y[..., npts:] * (tau[:, :, None] / (1.0 + tau[:, :, None] * lam[:, None, :]))[:, :, None, :]
         H = y[..., :npts] - (beta.reshape(nf, v.size * nch, p) @ LtT).reshape(nf, v.size, nch, npts)
         if np.any(bad):
-            H[bad] = _direct(s, cw[bad], w[bad], v, chans)
+            H[bad] = _direct(s, factors.cw[bad], w[bad], v, chans)
         h = {c: H[:, :, j, :] for j, c in enumerate(chans)}
         out[:, k0:k0 + v.size] = _channel_psd(h, autos, cross, w[:, None], v[None, :])
     return out

@@ -14,7 +14,10 @@ The sweep engine (:class:`railride.frequency.sweep.SweepEngine`) evaluates the i
    stationary response does not exist there.
 2. The floor PSDs on each plan's grid: lateral ``a_y`` with the gravity term ``g φ`` of a floor-fixed accelerometer,
    vertical ``a_z`` (:func:`railride.frequency.lateral.floor_psd_sweep`, docs/theory/lateral-response.md) and
-   longitudinal ``a_x`` from the sections' pitch and bending slope (:func:`longitudinal_psd`).
+   longitudinal ``a_x`` from the sections' pitch and bending slope (:func:`longitudinal_psd`). What does not
+   depend on the speed (the split engine's ``Z0⁻¹`` and eigen-decompositions, the vertical model's receptances)
+   is solved once on the union of the groups' grids, which share most of their points (on the coach over
+   20-250 km/h 1431 frequencies for plans of 1415 and 831), and each group takes its rows.
 3. The indices: ``wz_rq_y``, ``wz_rc_y`` with the lateral weightings (:func:`~railride.comfort.sperling.wz_kernel`,
    the Wz form of the sweep; docs/theory/lateral-comfort.md §1) over the Wz band, ``rms_y`` over the RMS band
    (paper eqs. 42-43), and the EN 12299 / ISO 2631-1 three-axis indices of
@@ -24,6 +27,7 @@ The sweep engine (:class:`railride.frequency.sweep.SweepEngine`) evaluates the i
 
 from __future__ import annotations
 
+import dataclasses
 from functools import lru_cache
 
 import numpy as np
@@ -39,7 +43,15 @@ from ..model.matrices import state_space
 from ..model.points import resolve_floor_point
 from ..model.vehicle import as_vehicle
 from .grid import segmented_plan, segmented_plans
-from .lateral import _longitudinal_response, channel_spectra, floor_psd_sweep
+from .lateral import (
+    LATERAL_CHANNELS,
+    _longitudinal_response,
+    _split_factors,
+    _split_psd,
+    channel_spectra,
+    floor_psd_sweep,
+    floor_rows,
+)
 from .response import wheelset_response
 
 __all__ = ["LATERAL_QUANTITIES", "lateral_plan", "lateral_plans", "lateral_indices", "vertical_indices_off_centre", "longitudinal_psd"]
@@ -212,10 +224,10 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
     three = tuple(q for q in names if q in THREE_AXIS_INDICES)
     seated = tuple(q for q in names if q in SEATED_TERMS and q not in LATERAL_QUANTITIES)
     out = {q: np.empty((speeds.size, len(points))) for q in names}
-    for group, idx in groups:
-        f, sl, wz_w, rms_w = group.grid()
-        for block, gy, gz, gx in _floor_psds(vehicle, system, speeds[idx], points, track, f, gravity,
-                                             bool(three or seated)):
+    grids = [group.grid() for group, _ in groups]
+    shared = _SpeedFree(vehicle, system, points, track, _union([g[0] for g in grids]), gravity, bool(three or seated))
+    for (group, idx), (f, sl, wz_w, rms_w) in zip(groups, grids):
+        for block, gy, gz, gx in _floor_psds(shared, speeds[idx], f):
             rows = idx[block]
             for q in names:
                 if q in _WEIGHTINGS:
@@ -231,45 +243,93 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
     return out, max(group.n_frequencies for group, _ in groups)
 
 
-def _floor_psds(vehicle, system, speeds, points, track, f, gravity, vertical):
-    """``(speed slice, G_y, G_z, G_x)`` blocks (G_z and G_x None unless ``vertical``), each PSD of shape
-    ``(nf, nb, npts)`` [(m/s²)²/(rad/s)]."""
-    resolved = [resolve_floor_point(vehicle, p) for p in points]
-    centre = all(r[2] == 0.0 for r in resolved)
-    many = len(points) > 3 and centre and not any(c.startswith("carbody.mode") for c in system.coordinates)
-    w = 2 * np.pi * f
-    vert = along = None
-    if vertical:
-        level = channel_spectra(track, ("level",))[0]["level"]
-        if centre:              # one solve of the vertical model for a_z and a_x (its rows and its slope rows)
-            vert = wheelset_response(vehicle, f, tuple(r[0] for r in resolved))
-            along = _longitudinal_response(vehicle, f, points, vert.displacement)
-    if not many:
-        gy = floor_psd_sweep(vehicle, speeds, points, track, "y", f, gravity, system=system).values
-        gz = gx = None
+def _union(grids):
+    """The sorted union of the groups' grids [Hz] (their shared lattice points are equal numbers:
+    :meth:`railride.frequency.grid.SegmentedPlan.grid`)."""
+    return np.unique(np.concatenate(grids))
+
+
+class _SpeedFree:
+    """What the floor PSDs of :func:`lateral_indices` share between the groups of speeds (module notes, step 2):
+    the lateral split engine's speed-free part (:func:`railride.frequency.lateral._split_factors`) and the
+    vertical model's receptances, solved once on the union of the groups' grids; a group takes its rows
+    (each grid is a subset of the union: the groups' plans share most of their frequencies).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    system : LateralSystem
+    points : sequence of str
+    track : str, spectrum or mapping
+    f : ndarray
+        The union of the grids [Hz], sorted.
+    gravity : bool
+    vertical : bool
+        Whether the vertical and longitudinal PSDs are needed too.
+    """
+
+    def __init__(self, vehicle, system, points, track, f, gravity, vertical):
+        resolved = [resolve_floor_point(vehicle, p) for p in points]
+        self.centre = all(r[2] == 0.0 for r in resolved)
+        self.many = len(points) > 3 and self.centre and not any(c.startswith("carbody.mode")
+                                                                   for c in system.coordinates)
+        self.vehicle, self.system, self.points, self.track, self.f = vehicle, system, tuple(points), track, f
+        self.gravity, self.vertical = gravity, vertical
+        self.x = np.array([r[1] for r in resolved])
+        lc = vehicle.parameters.carbody_length
+        self.nodes = np.array([0.0, lc / 2, lc])
+        rows_at = [f"x={float(x)!r}" for x in self.nodes] if self.many else list(points)
+        self.autos, self.cross = channel_spectra(track, LATERAL_CHANNELS)
+        chans = tuple(c for c in LATERAL_CHANNELS if c in self.autos)
+        self.factors = _split_factors(system, floor_rows(vehicle, rows_at, "y", gravity, system=system), f, chans)
+        self.level = self.vert = self.along = None
         if vertical:
-            v = speeds / 3.6
-            g = level.temporal_psd(w[:, None], v[None, :])[:, :, None]
-            if centre:
-                gz, gx = vert.power(v) * g, along.power(v) * g
+            self.level = channel_spectra(track, ("level",))[0]["level"]
+            if self.centre:     # one solve of the vertical model for a_z and a_x (its rows and its slope rows)
+                self.vert = wheelset_response(vehicle, f, tuple(r[0] for r in resolved))
+                self.along = _longitudinal_response(vehicle, f, points, self.vert.displacement)
+
+    def on(self, f):
+        """``(split factors, vertical response, longitudinal response)`` at the frequencies ``f`` of the union."""
+        k = np.searchsorted(self.f, f)                                  # f is one of the grids of the union
+
+        def take(r):
+            return None if r is None else dataclasses.replace(
+                r, frequency_hz=f, acceleration=r.acceleration[k],
+                displacement=None if r.displacement is None else r.displacement[k])
+
+        return self.factors.take(k), take(self.vert), take(self.along)
+
+
+def _floor_psds(shared, speeds, f):
+    """``(speed slice, G_y, G_z, G_x)`` blocks on the grid ``f`` (G_z and G_x None unless ``shared.vertical``),
+    each PSD of shape ``(nf, nb, npts)`` [(m/s²)²/(rad/s)]."""
+    factors, vert, along = shared.on(f)
+    system, vehicle, points, track = shared.system, shared.vehicle, shared.points, shared.track
+    w = 2 * np.pi * f
+    v_all = speeds / 3.6
+    if not shared.many:
+        gy = _split_psd(system, factors, v_all, shared.autos, shared.cross)
+        gz = gx = None
+        if shared.vertical:
+            if shared.centre:
+                g = shared.level.temporal_psd(w[:, None], v_all[None, :])[:, :, None]
+                gz, gx = vert.power(v_all) * g, along.power(v_all) * g
             else:               # off the centre line: the roll's share in z, the yaw's in x
                 gz, gx = (floor_psd_sweep(vehicle, speeds, points, track, d, f, system=system).values
                           for d in ("z", "x"))
         yield slice(0, speeds.size), gy, gz, gx
         return
-    lc = vehicle.parameters.carbody_length
-    nodes = np.array([0.0, lc / 2, lc])
-    g3 = floor_psd_sweep(vehicle, speeds, [f"x={float(x)!r}" for x in nodes], track, "y", f, gravity,
-                         system=system).values
-    lagrange = _lagrange(nodes, np.array([r[1] for r in resolved]))                 # (npts, 3)
+    g3 = _split_psd(system, factors, v_all, shared.autos, shared.cross)
+    lagrange = _lagrange(shared.nodes, shared.x)                                  # (npts, 3)
     step = max(1, _BLOCK_VALUES // (f.size * len(points)))
     for k in range(0, speeds.size, step):
         block = slice(k, min(k + step, speeds.size))
         gy = np.maximum(g3[:, block] @ lagrange.T, 0.0)          # round-off below a filtering zero: not < 0
         gz = gx = None
-        if vertical:
-            v = speeds[block] / 3.6
-            g = level.temporal_psd(w[:, None], v[None, :])[:, :, None]
+        if shared.vertical:
+            v = v_all[block]
+            g = shared.level.temporal_psd(w[:, None], v[None, :])[:, :, None]
             gz, gx = vert.power(v) * g, along.power(v) * g
         yield block, gy, gz, gx
 
