@@ -13,6 +13,9 @@ On the coach ``preset("paper-lateral")``, 20-250 km/h in 1 km/h steps (231 speed
   straightforward map: every position solved on its own (``lateral_indices`` three positions at a time, the
   direct path; frequency.lateral_sweep notes).
 
+- **where the lateral plane's time goes**: the poles and plans, the split engine's speed-free part (on the union
+  of the groups' grids) and its per-(frequency, speed) part, each timed on its own.
+
 The lateral plane's plans are segmented (the resonance rule only around the sharp peaks) and grouped by the
 ripple rule's base step (docs/theory/grid-rules.md, "The lateral plane's plan").
 
@@ -32,6 +35,7 @@ from railride.comfort.indices import LATERAL, VERTICAL
 from railride.comfort.predicted import INDICES as PREDICTED
 from railride.frequency.comfort_map import comfort_map, map_positions
 from railride.frequency.grid import frequency_plan
+from railride.frequency.lateral import floor_psd_sweep
 from railride.frequency.lateral_sweep import lateral_indices, lateral_plans
 from railride.frequency.sweep import speed_sweep
 from railride.model.assembly import assemble
@@ -70,6 +74,21 @@ def uniform_plan(coach):
                           float(SPEEDS.min() / 3.6))
 
 
+def breakdown(coach, groups, repeat=5):
+    """Where the lateral plane's time goes (best of ``repeat``, ms): the poles and plans; the split engine's
+    speed-free part on the union of the groups' grids (one speed: its per-speed part is 1/219 of the rest); the
+    per-(frequency, speed) part of every group."""
+    union = np.unique(np.concatenate([p.grid()[0] for p, _ in groups]))
+    plans = timed(lambda: lateral_plans(coach, SPEEDS), repeat)[0]
+    free = timed(lambda: floor_psd_sweep(coach, SPEEDS[:1], POINTS, "low", "y", union), repeat)[0]
+    pairs = sum(p.n_frequencies * idx.size for p, idx in groups)
+    both = sum(timed(lambda p=p, idx=idx: floor_psd_sweep(coach, SPEEDS[idx], POINTS, "low", "y", p.grid()[0]),
+                     repeat)[0] for p, idx in groups)
+    alone = sum(timed(lambda p=p, idx=idx: floor_psd_sweep(coach, SPEEDS[idx[:1]], POINTS, "low", "y",
+                                                           p.grid()[0]), repeat)[0] for p, idx in groups)
+    return plans, free, both - alone, union.size, pairs
+
+
 def main():
     coach = preset("paper-lateral")
     vertical = [q for q in VERTICAL if q in PREDICTED]
@@ -84,6 +103,7 @@ def main():
         three = timed(lambda: speed_sweep(coach, SPEEDS, POINTS, indices=["wz_rc_y"]), 5)
         cmap = timed(lambda: comfort_map(coach, SPEEDS, "wz_rc_y", points=()), 3)
         slow = timed(lambda: straightforward_map(coach, xs), 1)
+        plans, free, loop, n_union, pairs = breakdown(coach, groups)
     diff = float(np.max(np.abs(cmap[2].values - slow[2]) / slow[2]))
     print(f"3-D comfort: {SPEEDS.size} speeds, the coach paper-lateral on track low; one BLAS thread; "
           f"load average {os.getloadavg()[0]:.2f}")
@@ -95,6 +115,11 @@ def main():
     print(f"  the lateral indices alone (13): segmented plans {alone[0] * 1e3:8.1f} ms best (frequencies {sizes}); "
           f"one uniform plan, the resonance rule over the whole band ({old.n_frequencies} frequencies): "
           f"{before[0] * 1e3:8.1f} ms   speed-up {before[0] / alone[0]:.1f} x")
+    print(f"  where the lateral plane's time goes: poles and plans {plans * 1e3:.1f} ms (the state matrix's eigenvalues "
+          f"at {SPEEDS.size} speeds); the split engine's speed-free part on the union of the plans "
+          f"({n_union} frequencies: Z0 solves and the 8 x 8 eigen-decompositions) {free * 1e3:.1f} ms; its "
+          f"per-(frequency, speed) part ({pairs} pairs) {loop * 1e3:.1f} ms. The first two alone are "
+          f"{(plans + free) / vert[0]:.1f} x the vertical sweep")
     print(f"  lateral 3-point sweep (wz_rc_y): {three[0] * 1e3:8.1f} ms best")
     print(f"  lateral map, {xs.size} positions x {SPEEDS.size} speeds (wz_rc_y): {cmap[0] * 1e3:8.1f} ms best, "
           f"{cmap[1] * 1e3:8.1f} ms median   ratio to the 3-point sweep {cmap[0] / three[0]:.2f} x (target <= 2 x)")
