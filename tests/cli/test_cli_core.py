@@ -91,6 +91,10 @@ def test_wz_all_of_a_vertical_only_vehicle_is_its_vertical_indices(capsys, tmp_p
     code, out, err = run(capsys, "wz", "--config", str(path), "--speeds", "120", "--index", "wz_rc_y")
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "index = 'wz_rc_y' is invalid: allowed is a vertical index for this vehicle: it has no lateral set" in err
+    code, out, err = run(capsys, "wz", "--config", str(path), "--speeds", "120", "--index", "nva", "--seat",
+                         str(SEAT_FILE))
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.rstrip().endswith("N_VA needs the lateral plane (the seat pan's y) and a seat"), err
 
 
 def test_wz_default_table_has_ratings(capsys):

@@ -73,9 +73,11 @@ def _kernel(plan):
 
 def _lateral(vehicle, quantity):
     if as_vehicle(vehicle).lateral is None:
+        needs = ("N_VA needs the lateral plane (the seat pan's y) and a seat" if quantity in SEATED_TERMS else
+                 f"the lateral indices need it ({', '.join(LATERAL)})")
         raise invalid("index", repr(quantity), "", "a vertical index for this vehicle: it has no lateral set "
-                      "([lateral.*] sections; railride params --preset paper-lateral prints one); the lateral "
-                      f"indices need it ({', '.join(LATERAL)})", ParameterError)
+                      f"([lateral.*] sections; railride params --preset paper-lateral prints one); {needs}",
+                      ParameterError)
     return vehicle.lateral_system()
 
 

@@ -19,8 +19,7 @@ Without a seat there is no N_VA: the sweep engine evaluates it only when given o
 from __future__ import annotations
 
 from ..comfort.three_axis import SEATED_TERMS
-from ..errors import ParameterError, invalid
-from ..model.vehicle import as_vehicle
+from ..errors import invalid
 from .lateral_sweep import lateral_indices
 
 __all__ = ["seated_indices"]
@@ -66,13 +65,10 @@ def seated_indices(vehicle, speeds_kmh, points, seat, track="low", terms=SEATED_
     >>> values["nva"].shape, bool(values["nva"][0, 0] > 0)
     ((1, 1), True)
     """
-    v = as_vehicle(vehicle)
-    if v.lateral is None:
-        raise invalid("index", "'nva'", "", "a vertical index for this vehicle: it has no lateral set ([lateral.*] "
-                      "sections; railride params --preset paper-lateral prints one); N_VA needs the lateral plane "
-                      "(the seat pan's y) and a seat", ParameterError)
     names = tuple(str(q).lower() for q in terms)
     for q in names:
         if q not in SEATED_TERMS:
             raise invalid("term", repr(q), "", ", ".join(SEATED_TERMS))
-    return lateral_indices(v, speeds_kmh, points, track, quantities=names, gravity=gravity, plan=plan, seat=seat)
+    if not names:
+        raise invalid("terms", "[]", "", ", ".join(SEATED_TERMS))
+    return lateral_indices(vehicle, speeds_kmh, points, track, quantities=names, gravity=gravity, plan=plan, seat=seat)
