@@ -17,6 +17,7 @@ from railride.comfort.seat import (
     SeatTransmissibility,
     one_dof_power,
     read_seat,
+    seat_from_dict,
 )
 from railride.errors import ConfigError, RailrideError
 
@@ -127,3 +128,29 @@ def test_bad_seat_files_are_one_line(tmp_path, text, match):
     with pytest.raises(RailrideError, match=match) as info:
         read_seat(p)
     assert "\n" not in str(info.value)
+
+
+def test_equal_seats_give_equal_dicts_and_the_dict_reads_back(tmp_path):
+    """Read twice (or rebuilt through pickle, whose NaNs are new objects), a seat gives the same dict, and that
+    dict rebuilds a seat with the same |T|² on every axis."""
+    import pickle
+
+    a, b = read_seat(EXAMPLE), read_seat(EXAMPLE)
+    assert a.to_dict() == b.to_dict() == pickle.loads(pickle.dumps(a)).to_dict()
+    again = seat_from_dict(a.to_dict())
+    f = np.linspace(0.0, 30.0, 301)
+    for axis in ("pan_z", "pan_y", "back_x"):
+        np.testing.assert_array_equal(again.power(axis, f), a.power(axis, f))
+    assert a.to_dict()["back_x"] == {"kind": "one-dof", "natural_frequency_hz": 6.0, "damping_ratio": 0.35}
+    assert SeatTransmissibility.rigid().to_dict()["pan_z"] == {"kind": "rigid"}
+
+
+@pytest.mark.parametrize("data, match", [
+    ({"pan_z": {"kind": "spring"}}, "seat.pan_z = {'kind': 'spring'} is invalid: allowed is a dict with kind"),
+    ({"pan_z": {"kind": "one-dof", "natural_frequency_hz": 4.0, "damping_ratio": 0.0},
+      "pan_y": {"kind": "rigid"}, "back_x": {"kind": "rigid"}}, "seat.pan_z.damping_ratio = 0 is invalid"),
+], ids=["unknown-kind", "bad-value"])
+def test_a_bad_stored_seat_is_one_line(data, match):
+    with pytest.raises(ConfigError, match=match) as exc:
+        seat_from_dict(data)
+    assert "\n" not in str(exc.value)

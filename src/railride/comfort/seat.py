@@ -55,7 +55,7 @@ from ..errors import ConfigError, invalid, shorten
 from ..io.inputs import MAX_TEXT_BYTES, read_text
 
 __all__ = ["SEAT_AXES", "AXIS_KINDS", "MAGNITUDE_LIMIT", "FREQUENCY_LIMIT_HZ", "DAMPING_LIMIT", "AxisTransmissibility",
-           "SeatTransmissibility", "one_dof_power", "read_seat"]
+           "SeatTransmissibility", "one_dof_power", "read_seat", "seat_from_dict"]
 
 SEAT_AXES = {"pan_z": "z", "pan_y": "y", "back_x": "x"}
 """The seat's axes and the floor axis each is driven by: seat pan vertical and lateral, backrest longitudinal."""
@@ -245,6 +245,29 @@ class AxisTransmissibility:
             return one_dof_power(f, self.natural_frequency_hz, self.damping_ratio)
         return np.ones_like(f)
 
+    def to_dict(self):
+        """The axis as plain JSON-able data: its form and only that form's numbers (no NaN), so that equal
+        axes give equal dicts (:func:`seat_from_dict` reads it back).
+
+        Returns
+        -------
+        dict
+            ``{"kind": "table", "frequency_hz": [...], "magnitude": [...]}`` (frequencies [Hz], ``|T|`` [-]),
+            ``{"kind": "one-dof", "natural_frequency_hz": ..., "damping_ratio": ...}`` ([Hz], [-]) or
+            ``{"kind": "rigid"}``.
+
+        Examples
+        --------
+        >>> AxisTransmissibility.one_dof(4.0, 0.25).to_dict()
+        {'kind': 'one-dof', 'natural_frequency_hz': 4.0, 'damping_ratio': 0.25}
+        """
+        if self.kind == "table":
+            return {"kind": "table", "frequency_hz": list(self.frequency_hz), "magnitude": list(self.magnitude)}
+        if self.kind == "one-dof":
+            return {"kind": "one-dof", "natural_frequency_hz": self.natural_frequency_hz,
+                    "damping_ratio": self.damping_ratio}
+        return {"kind": "rigid"}
+
     def describe(self):
         """One line: the form and its numbers.
 
@@ -374,6 +397,22 @@ class SeatTransmissibility:
                           f"frequency axis first, {p.size} frequencies")
         return g * p.reshape((-1,) + (1,) * (g.ndim - 1))
 
+    def to_dict(self):
+        """The seat's full content as plain JSON-able data: its name and each axis's
+        ``AxisTransmissibility.to_dict`` (what a study's hash holds; :func:`seat_from_dict` reads it back).
+
+        Returns
+        -------
+        dict
+            ``{"name": ..., "pan_z": {...}, "pan_y": {...}, "back_x": {...}}``.
+
+        Examples
+        --------
+        >>> SeatTransmissibility.rigid().to_dict()["pan_y"]
+        {'kind': 'rigid'}
+        """
+        return {"name": self.name, **{a: getattr(self, a).to_dict() for a in SEAT_AXES}}
+
     def describe(self):
         """One line: the seat's name and each axis's form.
 
@@ -468,3 +507,46 @@ def read_seat(path):
                       "that moves with the floor)", ConfigError)
     axes = {a: _axis_from(seat[a], f"{where}.{a}") for a in SEAT_AXES}
     return SeatTransmissibility(**axes, name=seat.get("name", p.stem))
+
+
+def seat_from_dict(data, source="seat"):
+    """The seat of ``SeatTransmissibility.to_dict`` (as a study's results store it).
+
+    Parameters
+    ----------
+    data : dict
+        ``{"name": ..., "pan_z": {"kind": ..., ...}, "pan_y": {...}, "back_x": {...}}``: frequencies [Hz],
+        magnitudes and damping ratios [-].
+    source : str
+        How messages name the seat.
+
+    Returns
+    -------
+    SeatTransmissibility
+
+    Raises
+    ------
+    ConfigError
+        One line when ``data`` is not such a dict or a value is out of range.
+
+    Examples
+    --------
+    >>> seat = SeatTransmissibility(pan_z=AxisTransmissibility.one_dof(4.5, 0.3), name="s")
+    >>> seat_from_dict(seat.to_dict()) == seat
+    True
+    """
+    def axis(a):
+        d = data.get(a) if isinstance(data, dict) else None
+        kind = d.get("kind") if isinstance(d, dict) else None
+        where = f"{source}.{a}"
+        if kind == "table":
+            return AxisTransmissibility.table(d.get("frequency_hz", ()), d.get("magnitude", ()), source=where)
+        if kind == "one-dof":
+            return AxisTransmissibility.one_dof(d.get("natural_frequency_hz", math.nan),
+                                                d.get("damping_ratio", math.nan), source=where)
+        if kind == "rigid":
+            return AxisTransmissibility(source=where)
+        raise invalid(where, shorten(repr(d)), "", "a dict with kind table, one-dof or rigid", ConfigError)
+
+    axes = {a: axis(a) for a in SEAT_AXES}
+    return SeatTransmissibility(**axes, name=data.get("name", "seat"))
