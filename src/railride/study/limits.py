@@ -131,6 +131,7 @@ def parse_limit(text, field="--subject-to") -> ComfortLimit:
     >>> parse_limit("rc<=2.5").index
     'wz_rc'
     """
+    from ..comfort.indices import SEATED
     from ..frequency.sweep import ALL_QUANTITIES
     from .optimize import resolve_index
 
@@ -143,10 +144,11 @@ def parse_limit(text, field="--subject-to") -> ComfortLimit:
         raise invalid(f"{field} operator", repr(op), "", "<= (a comfort index is better lower: its limit is an "
                       f"upper bound, {shorten(name)}<=LIMIT)")
     try:
-        index = resolve_index(name)
+        index = resolve_index(name, seated=True)    # a seated one needs a seat: the optimiser checks that
     except InputError:
         raise invalid(f"{field} index", repr(shorten(name)), "",
-                      f"an index the engine evaluates: {', '.join(ALL_QUANTITIES)} (or rq, rc)") from None
+                      f"an index the engine evaluates: {', '.join(ALL_QUANTITIES)} (or rq, rc), or with a seat "
+                      f"{', '.join(SEATED)}") from None
     low, high = limit_range(index)
     unit = INDICES[index].unit
     limit = number(value, f"{field} {index}", unit, low=low, high=high, low_inclusive=False, cls=InputError,

@@ -3,7 +3,8 @@
 The objective is ``J(p) = max_{v, x} I(p, v, x)`` of one index ``I`` (any output of
 the study engine, :data:`railride.frequency.sweep.ALL_QUANTITIES`: Wz RQ, Wz RC, the
 RMS, and the EN 12299 / ISO 2631-1 vertical indices ``wb_rms``, ``cc_z``, ``a_zp95``, ``nmv_z``,
-``a_w``, docs/theory/predicted-comfort.md) over the
+``a_w``, docs/theory/predicted-comfort.md, the lateral plane's, and with a seat EN 12299's seated ``nva``,
+docs/theory/lateral-comfort.md §5) over the
 speeds and over one or several carbody points (``"worst"``: every
 :data:`WORST_STEP_M` along the carbody), evaluated by the study engine
 (:class:`railride.frequency.sweep.SweepEngine`, solver "auto"), optionally
@@ -31,7 +32,7 @@ import numpy as np
 from scipy import optimize
 from scipy.stats import qmc
 
-from ..comfort.indices import ALIASES, comfort_index
+from ..comfort.indices import ALIASES, SEATED, comfort_index
 from ..errors import InputError, invalid
 from ..frequency.suspension import STAGES, static_deflections, stroke_sigmas
 from ..frequency.sweep import ALL_QUANTITIES, SweepEngine
@@ -41,7 +42,7 @@ from ..units import DIMENSIONLESS
 from .design import base_value, parameter_set
 
 __all__ = ["OptimizationResult", "bounded_minimize", "minimize_max_wz", "minimize_max_index", "resolve_points",
-           "resolve_index", "local_sensitivity", "start_points"]
+           "resolve_index", "check_seat", "local_sensitivity", "start_points"]
 
 SENSITIVITY_STEP = 0.01
 """Step of the differences at the optimum, as a fraction of each parameter's range."""
@@ -103,12 +104,15 @@ def local_sensitivity(objective, x_opt, j_opt, lo, hi):
     return sens
 
 
-def resolve_index(index):
-    """The engine output an objective names: ``"rq"``/``"rc"`` (Wz) or any of ``ALL_QUANTITIES``.
+def resolve_index(index, seated=False):
+    """The engine output an objective names: ``"rq"``/``"rc"`` (Wz) or any of ``ALL_QUANTITIES``; with ``seated``
+    also a seated index (``nva``, which needs a seat).
 
     Parameters
     ----------
     index : str
+    seated : bool
+        Whether the seated indices (:data:`railride.comfort.indices.SEATED`) are allowed.
 
     Returns
     -------
@@ -116,14 +120,43 @@ def resolve_index(index):
 
     Examples
     --------
-    >>> resolve_index("RQ"), resolve_index("rms")
-    ('wz_rq', 'rms')
+    >>> resolve_index("RQ"), resolve_index("rms"), resolve_index("NVA", seated=True)
+    ('wz_rq', 'rms', 'nva')
     """
     key = str(index).strip().lower()
     key = ALIASES.get(key, key)
-    if key not in ALL_QUANTITIES:
-        raise invalid("index", repr(index), "", f"rq, rc or one of {', '.join(ALL_QUANTITIES)}")
+    if key in SEATED and not seated:
+        raise invalid("index", repr(index), "", f"rq, rc or one of {', '.join(ALL_QUANTITIES)} ({key}: it needs a "
+                      "seat transmissibility, seat=)")
+    if key not in ALL_QUANTITIES + (SEATED if seated else ()):
+        raise invalid("index", repr(index), "", f"rq, rc or one of {', '.join(ALL_QUANTITIES)}"
+                      + (f", {', '.join(SEATED)}" if seated else ""))
     return key
+
+
+def check_seat(indices, seat, field="seat"):
+    """Refuse, in one line, a seated index without a seat and a seat without a seated index.
+
+    Parameters
+    ----------
+    indices : sequence of str
+        The engine outputs asked for (resolved keys).
+    seat : SeatTransmissibility or None
+        The seat given.
+    field : str
+        How the refusal of a seat without a seated index names the seat.
+
+    Examples
+    --------
+    >>> check_seat(["wz_rq"], None)
+    """
+    seated = [q for q in indices if q in SEATED]
+    if seated and seat is None:
+        raise invalid("index", ", ".join(seated), "", f"{', '.join(seated)} with a seat transmissibility only "
+                      "(seat=, --seat FILE)")
+    if seat is not None and not seated:
+        raise invalid(field, repr(getattr(seat, "name", seat)), "", f"only with a seated index ({', '.join(SEATED)}): "
+                      f"{', '.join(indices)} is rated on the floor")
 
 
 def resolve_points(base, points):
@@ -328,6 +361,8 @@ class OptimizationResult:
         Per constraint: ``kind`` ("static_deflection" or "stroke_3sigma"), ``stage``, ``low``,
         ``high`` [m], ``base``, ``optimum`` [m] and ``satisfied`` (at the optimum, within
         :data:`SATISFIED_RTOL`). With constraints, ``sensitivity`` is that of the penalised objective.
+    seat : str
+        The seat of a seated index (its ``describe`` line); empty for a floor index.
     """
 
     names: tuple
@@ -350,6 +385,7 @@ class OptimizationResult:
     points: tuple = ()
     base_point: str = ""
     constraints: tuple = ()
+    seat: str = ""
 
     @property
     def improvement(self) -> float:
@@ -398,6 +434,7 @@ class OptimizationResult:
                            for n, u, b, x0, x, s in zip(self.names, self.units, self.bounds, self.base_values,
                                                         self.optimum_values, self.sensitivity)],
             "n_evaluations": int(self.n_evaluations), "success": bool(self.success), "message": self.message,
+            **({"seat": self.seat} if self.seat else {}),
             "units": {"base": unit, "optimum": unit, "optimum_reference_engine": unit, "improvement": unit,
                       "change": unit, "improvement_percent": "%", "n_evaluations": DIMENSIONLESS},
         }
@@ -422,6 +459,8 @@ class OptimizationResult:
                  f"base {self.objective_base:.4f} -> optimum {self.objective_optimum:.4f} "
                  f"(change {self.change:+.4f}, {-self.improvement_percent:+.2f} %: {word}; optimum checked "
                  f"with the batched solver: {self.objective_reference:.4f}), {self.n_evaluations} evaluations"]
+        if self.seat:
+            lines.append(self.seat)
         for c in self.constraints:
             static = c["kind"] == "static_deflection"
             bound = f"{c['low']:.4g}..{c['high']:.4g} m" if static else f"<= {c['high']:.4g} m"
@@ -512,7 +551,7 @@ def minimize_max_wz(base, bounds, speeds_kmh, point="M", index="rq", track="low"
 
 def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", track="low", method="paper",
                        static_deflection=None, stroke_limit=None, seed=0, n_start=16, xatol=1e-3,
-                       maxiter=300) -> OptimizationResult:
+                       maxiter=300, seat=None) -> OptimizationResult:
     """The bounded parameter set with the smallest maximum of an index over speed and points, within constraints.
 
     Parameters
@@ -527,7 +566,8 @@ def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", t
     points : str or sequence of str
         See :func:`resolve_points` (``"worst"``: every carbody position).
     index : str
-        An engine output (:func:`resolve_index`): ``"wz_rq"`` (or ``"rq"``), ``"wz_rc"``, ``"rms"``, ….
+        An engine output (:func:`resolve_index`): ``"wz_rq"`` (or ``"rq"``), ``"wz_rc"``, ``"rms"``, …, or with
+        ``seat`` the seated ``"nva"``.
     track : str or spectrum
         A library name (``"low"``, ``"erri-low"``, ``"fra-4"``, …; :func:`railride.track.spectra.spectrum_names`)
         or any spectrum of :mod:`railride.track`.
@@ -541,6 +581,9 @@ def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", t
         at every speed, must not exceed it.
     seed, n_start, xatol, maxiter
         See :func:`bounded_minimize`.
+    seat : SeatTransmissibility, optional
+        A seat on the floor at every point (:class:`railride.comfort.seat.SeatTransmissibility`): needed by,
+        and only with, a seated ``index`` (``"nva"``).
 
     Returns
     -------
@@ -554,12 +597,13 @@ def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", t
     >>> r.constraints[0]["satisfied"], r.point in ("M", "B1", "B2")
     (True, True)
     """
-    index = resolve_index(index)
+    index = resolve_index(index, seated=True)
+    check_seat([index], seat)
     base = as_vehicle(base)
     names = _check_bounds(base, bounds)
     labels = resolve_points(base, points)
     constraints = _constraint_list(static_deflection, stroke_limit)
-    engine = SweepEngine(speeds_kmh, labels, track, method, [index])
+    engine = SweepEngine(speeds_kmh, labels, track, method, [index], seat=seat)
     lo = np.array([float(bounds[n][0]) for n in names])
     hi = np.array([float(bounds[n][1]) for n in names])
 
@@ -602,7 +646,7 @@ def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", t
     base_vals, opt_vals = values(None), values(x_opt)
     k_base, k_opt = int(np.argmax(base_vals.max(axis=0))), int(np.argmax(opt_vals.max(axis=0)))
     vehicle = parameter_set(base, names, x_opt)
-    ref = SweepEngine(engine.speeds_kmh, [labels[k_opt]], engine.track, method, [index], solver="batched")
+    ref = SweepEngine(engine.speeds_kmh, [labels[k_opt]], engine.track, method, [index], solver="batched", seat=seat)
     j_ref = float(ref.evaluate(vehicle)[0].max())
     checks = []
     if constraints:
@@ -619,4 +663,4 @@ def minimize_max_index(base, bounds, speeds_kmh, points=("M",), index="wz_rq", t
         speeds_kmh=engine.speeds_kmh.copy(), base_curve=base_vals[:, k_opt], optimum_curve=opt_vals[:, k_opt],
         point=labels[k_opt], index=index, sensitivity=tuple(sens), n_evaluations=res.nfev + 2 * len(names) + 3,
         success=res.success, message=res.message, points=tuple(labels), base_point=labels[k_base],
-        constraints=tuple(checks))
+        constraints=tuple(checks), seat="" if seat is None else seat.describe())

@@ -65,7 +65,8 @@ class StabilityOptimum:
         ``index``, ``unit``, ``limit``, ``base`` and ``optimum`` (the maximum of the index over
         ``speeds_kmh`` of the limit and ``points``, in its unit), ``point`` and ``speed_kmh`` where the
         optimum's maximum lies, ``satisfied`` (within :data:`railride.study.optimize.SATISFIED_RTOL`),
-        ``speeds_kmh`` and ``points`` it is taken over, ``track``.
+        ``speeds_kmh`` and ``points`` it is taken over, ``track``; for a seated index (``nva``) also ``seat``, the
+        seat's ``describe`` line.
     search : str
         ``"Nelder-Mead"`` (bounded, :func:`maximize_stability`) or ``"SLSQP"`` (with limits).
     """
@@ -151,7 +152,7 @@ class StabilityOptimum:
             lines.append(f"subject to max of {c['index']} over {len(v)} speeds, {v[0]:g} to {v[-1]:g} km/h, at "
                          f"{', '.join(c['points'])} <= {c['limit']:g}{u}: base {c['base']:.4f}{u}, optimum "
                          f"{c['optimum']:.4f}{u} at {c['point']}, {c['speed_kmh']:g} km/h "
-                         f"({'met' if c['satisfied'] else 'NOT met'})")
+                         f"({'met' if c['satisfied'] else 'NOT met'})" + (f"; {c['seat']}" if c.get("seat") else ""))
         note = "delta_up/delta_down: change of the output for +/-1 % of the range; elasticity (p/J) dJ/dp"
         if self.constraints:
             note += " (of the output alone: a gain there may be one a limit forbids)"
@@ -328,7 +329,7 @@ def vehicle_of_case(name, folder=None):
 
 def maximize_stability_subject_to(vehicle, bounds, speeds_kmh, subject_to, comfort_speeds_kmh, points=("M", "B1", "B2"),
                                   track="low", method="paper", output="critical_speed_kmh", seed=0, n_start=16,
-                                  maxiter=100, source="vehicle") -> StabilityOptimum:
+                                  maxiter=100, source="vehicle", seat=None) -> StabilityOptimum:
     """The bounded lateral parameters of a vehicle with the largest critical speed whose comfort stays within limits.
 
     Maximises ``J`` (the output of :func:`~railride.stability.outputs.evaluate_stability` over ``speeds_kmh``)
@@ -365,6 +366,9 @@ def maximize_stability_subject_to(vehicle, bounds, speeds_kmh, subject_to, comfo
         SLSQP iterations.
     source : str
         The vehicle's name in the summary (its file).
+    seat : SeatTransmissibility, optional
+        A seat on the floor at every point (:class:`railride.comfort.seat.SeatTransmissibility`): needed by,
+        and only with, a limit on a seated index (``nva<=1.5``).
 
     Returns
     -------
@@ -372,12 +376,13 @@ def maximize_stability_subject_to(vehicle, bounds, speeds_kmh, subject_to, comfo
         With ``constraints`` (one per limit) and ``search = "SLSQP"``; ``success`` is False when no
         point within the limits was found (the least violating one is returned).
     """
+    from ..comfort.indices import SEATED
     from ..frequency.sweep import SweepEngine
     from ..model.vehicle import as_vehicle
     from ..stability.cases import case_from_vehicle
     from .constrained import maximize_subject_to
     from .limits import ComfortLimit, parse_limit
-    from .optimize import resolve_points
+    from .optimize import check_seat, resolve_points
 
     out = stability_output(output)
     vehicle = as_vehicle(vehicle)
@@ -394,7 +399,8 @@ def maximize_stability_subject_to(vehicle, bounds, speeds_kmh, subject_to, comfo
         raise InputError(f"subject_to limits {twice} twice: give each index once")
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     labels = resolve_points(vehicle, points)
-    engine = SweepEngine(comfort_speeds_kmh, labels, track, method, seen)
+    check_seat(seen, seat)
+    engine = SweepEngine(comfort_speeds_kmh, labels, track, method, seen, seat=seat)
 
     def at(x):
         return vehicle if x is None else vehicle.replace(**{n: float(v) for n, v in zip(on_vehicle, x)})
@@ -430,7 +436,8 @@ def maximize_stability_subject_to(vehicle, bounds, speeds_kmh, subject_to, comfo
                        "speed_kmh": float(engine.speeds_kmh[iv]),
                        "satisfied": c.met(c_opt[:, :, k].max(), SATISFIED_RTOL),
                        "speeds_kmh": tuple(float(v) for v in engine.speeds_kmh), "points": tuple(labels),
-                       "track": getattr(engine.track, "name", "")})
+                       "track": getattr(engine.track, "name", ""),
+                       **({"seat": seat.describe()} if c.index in SEATED else {})})
     return StabilityOptimum(
         output=out.key, names=tuple(names), units=units, bounds=tuple((float(a), float(b)) for a, b in zip(lo, hi)),
         base_values=tuple(float(v) for v in x_base), optimum_values=tuple(float(v) for v in x_opt),

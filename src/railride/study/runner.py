@@ -46,6 +46,7 @@ import numpy as np
 
 from .._extras import require
 from ..comfort.indices import comfort_index
+from ..comfort.seat import seat_from_dict
 from ..errors import ConfigError, InputError, OutputError
 from ..frequency.sweep import SweepEngine
 from ..io.atomic import (
@@ -496,7 +497,9 @@ def _engine_config(study):
     levels = next((p.labels for p in study.parameters if p.name == "track"), None)
     track = (_track_key(study.track) if levels is None
              else ("levels",) + tuple(_track_key(track_spectrum(n)) for n in levels))
-    return (study.engine, tuple(study.speeds_kmh), tuple(study.points), track, study.method, tuple(study.quantities))
+    seat = None if study.seat is None else json.dumps(study.seat.to_dict(), sort_keys=True)   # hashable, picklable
+    return (study.engine, tuple(study.speeds_kmh), tuple(study.points), track, study.method, tuple(study.quantities),
+            seat)
 
 
 @lru_cache(maxsize=1)
@@ -508,9 +511,10 @@ def _blas_controller():
 
 @lru_cache(maxsize=16)
 def _engine(config):
-    name, speeds, points, track, method, quantities = config
+    name, speeds, points, track, method, quantities, seat = config
     spec = spectrum_from_dict(json.loads(track)) if isinstance(track, str) else TrackSpectrum(*track)
-    return SweepEngine(speeds, points, spec, method, quantities, STUDY_SOLVERS[name])
+    return SweepEngine(speeds, points, spec, method, quantities, STUDY_SOLVERS[name],
+                       seat=None if seat is None else seat_from_dict(json.loads(seat)))
 
 
 def evaluate_chunk(config, base, names, rows, index):
@@ -519,7 +523,7 @@ def evaluate_chunk(config, base, names, rows, index):
     Parameters
     ----------
     config : tuple
-        Engine configuration (from the study).
+        Engine configuration (from the study; its seat, if any, as JSON text).
     base : dict
         Base vehicle parameters.
     names : tuple of str

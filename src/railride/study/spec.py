@@ -16,6 +16,8 @@ A study file has three tables; unknown tables and keys are errors::
     max_over_speed = true                # also the maximum over speed    (default true)
     engine = "fast"                      # "fast" (solver "auto": modal where accurate) or "reference" (batched)
     chunk_size = 50                      # parameter sets per stored chunk
+    seat = "seat.toml"                   # a seat transmissibility (relative to the study file): outputs
+                                         # may then include "nva", EN 12299's seated N_VA (and must)
 
     [design]
     method = "grid"                      # grid, oat, lhs, sobol or saltelli
@@ -32,7 +34,8 @@ Parameter names are the public :class:`~railride.model.parameters.VehicleParamet
 field names plus ``bending_frequency`` [Hz]; values are SI as in
 ``railride params``. The base vehicle is the built-in one or a ``--config``
 file; its values are part of the study's hash, so results are never mixed
-across base vehicles.
+across base vehicles. So is a seat's full content (``study.seat``, read with
+:func:`railride.comfort.seat.read_seat`): a changed table is a different study.
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._validate import MAX_SPEEDS, integer, number
+from ..comfort.indices import SEATED
+from ..comfort.seat import SeatTransmissibility, read_seat, seat_from_dict
 from ..config import Config, parse_config, parse_toml
 from ..errors import ConfigError, RailrideError, shorten
 from ..frequency.sweep import ALL_QUANTITIES, ENGINE_VERSION, QUANTITIES, SweepEngine
@@ -92,7 +97,8 @@ MAX_SETS = 2_000_000
 (and the design itself) are held in memory, so the design's size is checked
 from the level counts and ``samples`` before any set is built."""
 
-_STUDY_KEYS = ("name", "speeds", "points", "track", "method", "outputs", "max_over_speed", "engine", "chunk_size")
+_STUDY_KEYS = ("name", "speeds", "points", "track", "method", "outputs", "max_over_speed", "engine", "chunk_size",
+               "seat")
 _DESIGN_KEYS = ("method", "samples", "seed")
 _PARAM_KEYS = ("values", "start", "stop", "step", "bounds", "scale")
 _TRACK_KEYS = ("roughness", "cutoff_c", "cutoff_r", "reading")
@@ -161,6 +167,8 @@ class Study:
     name : str
     source : str
         Where the study came from (for messages).
+    seat : SeatTransmissibility or None
+        The seat on the floor at every point (``study.seat``), for the seated index ``nva``; None without one.
     text : str
         The study file as written (stored with the results; not hashed).
     """
@@ -180,6 +188,7 @@ class Study:
     base: Vehicle
     name: str = ""
     source: str = "study"
+    seat: SeatTransmissibility | None = None
     text: str = field(default="", compare=False)
 
     def __post_init__(self):
@@ -216,6 +225,7 @@ class Study:
             "max_over_speed": self.max_over_speed,
             "chunk_size": self.chunk_size,
             "base_vehicle": vehicle_to_dict(self.base, full=self.varies_described_field),
+            **({} if self.seat is None else {"seat": self.seat.to_dict()}),    # a study without one hashes as before
         }
 
     @property
@@ -227,7 +237,7 @@ class Study:
     def make_engine(self):
         """The engine that evaluates one parameter set of this study."""
         return SweepEngine(self.speeds_kmh, self.points, self.track, self.method, self.quantities,
-                           STUDY_SOLVERS[self.engine])
+                           STUDY_SOLVERS[self.engine], seat=self.seat)
 
 
 def _err(source, text):
@@ -447,6 +457,23 @@ def _track(raw, default, source):
         raise ConfigError(str(exc)) from None
 
 
+def _seat(raw, folder, source):
+    """``study.seat``: a seat file (:func:`railride.comfort.seat.read_seat`) relative to the study file's folder;
+    None when not given. A bad file is one line naming study.seat."""
+    if raw is None:
+        return None
+    if not isinstance(raw, str) or not raw.strip():
+        raise _err(source, f"study.seat = {shorten(repr(raw))} is invalid: allowed is a seat file's path "
+                           "(relative to the study file), e.g. \"seat.toml\"")
+    path = Path(raw)
+    if folder is not None and not path.is_absolute():
+        path = Path(folder) / path
+    try:
+        return read_seat(path)
+    except RailrideError as exc:
+        raise _err(source, f"study.seat = {shorten(repr(raw))}: {exc}") from None
+
+
 def _design_size(design, params, samples):
     """Number of parameter sets of a design, from level counts and ``samples`` only (nothing is built)."""
     if design == "grid":
@@ -558,7 +585,8 @@ def parse_study(data: dict, base: Config | None = None, source: str = "study", t
     text : str
         The original file text, kept with the results.
     folder : Path, optional
-        Where the case file of a ``[stability]`` study is looked for (the study file's folder).
+        Where the case file of a ``[stability]`` study and ``study.seat`` are looked for (the study file's
+        folder; default the working folder).
 
     Returns
     -------
@@ -617,10 +645,20 @@ def parse_study(data: dict, base: Config | None = None, source: str = "study", t
     method = st.get("method", "paper")
     if method not in ("paper", "rms"):
         raise _err(source, f"study.method = {method!r} is invalid: allowed is 'paper' or 'rms'")
+    seat = _seat(st.get("seat"), folder, source)
     outputs = st.get("outputs", list(QUANTITIES))
-    if not isinstance(outputs, list) or not outputs or any(q not in ALL_QUANTITIES for q in outputs):
+    if isinstance(outputs, list) and seat is None and any(q in SEATED for q in outputs):
+        q = next(q for q in outputs if q in SEATED)
+        raise _err(source, f"study.outputs has {q!r}, which needs a seat transmissibility: give study.seat = "
+                           "\"FILE\" (a seat file, e.g. examples/seat.toml)")
+    allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
+    if not isinstance(outputs, list) or not outputs or any(q not in allowed for q in outputs):
         raise _err(source, f"study.outputs = {outputs!r} is invalid: allowed is a list of "
-                           f"{', '.join(ALL_QUANTITIES)}")
+                           f"{', '.join(allowed)}" + ("" if seat is not None else f" ({', '.join(SEATED)} with "
+                                                       "study.seat)"))
+    if seat is not None and not any(q in SEATED for q in outputs):
+        raise _err(source, f"study.seat is given but study.outputs has no seated index: add {', '.join(SEATED)} "
+                           "to outputs or drop study.seat (a seat changes only the seated index)")
     if len(set(outputs)) != len(outputs):
         raise _err(source, "study.outputs lists a quantity twice")
     n_values = n_sets * len(speeds) * len(points) * len(outputs)
@@ -640,7 +678,7 @@ def parse_study(data: dict, base: Config | None = None, source: str = "study", t
              else track_spectrum(track_levels.labels[0]))
     return Study(parameters=params, design=design, samples=samples, seed=seed, speeds_kmh=speeds, points=points,
                  track=track, method=method, quantities=tuple(outputs), max_over_speed=mos, engine=engine,
-                 chunk_size=chunk, base=base.vehicle, name=name, source=source, text=text)
+                 chunk_size=chunk, base=base.vehicle, name=name, source=source, seat=seat, text=text)
 
 
 def study_from_canonical(data: dict, text: str = "", source: str = "results") -> Study:
@@ -691,7 +729,8 @@ def study_from_canonical(data: dict, text: str = "", source: str = "results") ->
                                           t.get("reading", "paper"))),
                      method=data["method"], quantities=tuple(data["quantities"]),
                      max_over_speed=data["max_over_speed"], engine=data["engine"], chunk_size=data["chunk_size"],
-                     base=vehicle_from_dict(data["base_vehicle"]), name="", source=source, text=text)
+                     base=vehicle_from_dict(data["base_vehicle"]), name="", source=source,
+                     seat=seat_from_dict(data["seat"], f"{source}: seat") if "seat" in data else None, text=text)
     except (KeyError, TypeError) as exc:
         raise ConfigError(f"{source}: the stored study is incomplete ({exc}): rerun railride sweep") from None
 
