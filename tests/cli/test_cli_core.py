@@ -158,7 +158,7 @@ def test_wz_seat_refusals_are_one_line(capsys, tmp_path, args, message):
     code, out, err = run(capsys, "wz", "--speeds", "160", "--points", "M", *[str(bad) if a == "BAD" else a for a in args])
     assert code == 2 and out == "" and err.count("\n") == 1 and message in err, err
     if args == ["--index", "nva"]:
-        assert "it needs a seat transmissibility: --seat FILE of railride wz or railride map gives it" in err
+        assert "it needs a seat transmissibility: --seat FILE of railride wz, map or optimize gives it" in err
     if args == ["--index", "nvb"]:
         assert err.rstrip().endswith("(and nva with --seat FILE)")
 
@@ -191,7 +191,7 @@ def test_map_n_va_with_a_seat_equals_wz_at_the_named_points(capsys, tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["--index", "nva"], "--index = nva is invalid: allowed is nva with --seat FILE only (it needs a seat "
-                         "transmissibility: --seat FILE of railride wz or railride map gives it)"),
+                         "transmissibility: --seat FILE of railride wz, map or optimize gives it)"),
     (["--index", "nvb"], "a_v_health (or rq, rc, or nva with --seat FILE)"),
     (["--index", "wz_rq", "--seat", "SEAT"], "--seat = 'SEAT' is invalid: allowed is only with --index nva (the "
                                              "map's index is wz_rq, a floor index)"),

@@ -1,13 +1,17 @@
 """`railride sweep`, `sweep-report` and `optimize` from the command line."""
 
 import json
+import shutil
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from railride.cli import cli
 from railride.cli.common import run_main
+from railride.comfort.seat import read_seat
+from railride.config import default_config
 from railride.frequency.sweep import speed_sweep
 from railride.model.parameters import PAPER_VEHICLE
 from railride.study.runner import open_results
@@ -198,3 +202,83 @@ def test_sweep_report_refuses_bad_dpi_and_unusable_folders(capsys, tmp_path):
     code, out, err = run(capsys, "sweep-report", tmp_path / "res", "--out", tmp_path / "rep", "--dpi", "30")
     assert code == 0, err
     assert not [p for p in (tmp_path / "rep").iterdir() if p.name.startswith(".")]     # written atomically
+
+
+SEAT_FILE = Path(__file__).resolve().parents[2] / "examples" / "seat.toml"
+BASE_DAMPING = 34.28e3
+"""The default coach's secondary vertical damping [N s/m]: the study's first set is the base vehicle."""
+
+
+def test_a_study_with_a_seat_sweeps_and_reports_nva(capsys, tmp_path):
+    """``study.seat`` relative to the study file; the base set's N_VA is ``railride wz --index nva --seat``'s."""
+    assert default_config().vehicle.secondary_vertical_damping == BASE_DAMPING
+    shutil.copy(SEAT_FILE, tmp_path / "my-seat.toml")
+    study = tmp_path / "seated.toml"
+    study.write_text('[study]\nspeeds = [120, 200]\npoints = ["M", "B1"]\noutputs = ["nva"]\nseat = "my-seat.toml"\n'
+                     f"[parameters]\nsecondary_vertical_damping = [{BASE_DAMPING}, 45e3]\n")
+    code, out, err = run(capsys, "sweep", study, "--out", tmp_path / "res", "--workers", "1")
+    assert code == 0, err
+    ds = open_results(tmp_path / "res")
+    code, out, err = run(capsys, "wz", "--index", "nva", "--seat", SEAT_FILE, "--speeds", "120,200", "--points", "M,B1",
+                         "--json")
+    assert code == 0, err
+    wz = json.loads(out)["points"]
+    for p in ("M", "B1"):
+        np.testing.assert_allclose(ds["value"].sel(set=0, point=p, quantity="nva").values, wz[p]["nva"], rtol=1e-12)
+    assert not np.allclose(ds["value"].sel(set=1, quantity="nva").values, ds["value"].sel(set=0, quantity="nva").values)
+    code, out, err = run(capsys, "sweep-report", tmp_path / "res", "--quantity", "nva")
+    assert code == 0, err
+    assert out.splitlines()[0].startswith("parameters ranked by their effect on max nva over speed at the worst point")
+    assert out.splitlines()[0].endswith("; seat illustrative cushioned seat)")
+
+
+def test_optimize_index_nva_reports_speed_sweeps_base_maximum(capsys):
+    speeds = [120.0, 200.0]
+    code, out, err = run(capsys, "optimize", "--index", "nva", "--seat", SEAT_FILE, "--vary",
+                         "secondary_vertical_damping=20e3:60e3", "--speeds", "120,200", "--point", "M", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    cfg = default_config()
+    ref = speed_sweep(cfg.vehicle, speeds, ["M"], track=cfg.track, indices=["nva"], seat=read_seat(SEAT_FILE))
+    assert data["index"] == "nva" and data["base"] == pytest.approx(ref.indices["nva"].max(), rel=1e-12)
+    assert data["optimum"] <= data["base"] and data["seat"].startswith("seat illustrative cushioned seat: pan_z")
+    code, out, err = run(capsys, "optimize", "--index", "nva", "--seat", SEAT_FILE, "--vary",
+                         "secondary_vertical_damping=20e3:60e3", "--speeds", "120", "--point", "M")
+    assert code == 0, err
+    assert out.splitlines()[0].startswith("minimise max over 1 speeds of N_VA at M: base ")
+    assert out.splitlines()[1].startswith("seat illustrative cushioned seat: pan_z one-DOF")
+
+
+@pytest.mark.slow
+def test_optimize_stability_subject_to_nva(capsys):
+    code, out, err = run(capsys, "optimize", "--stability", "paper_coach", "--vary", "dampers.yaw_damping=100e3:800e3",
+                         "--subject-to", "nva<=1.5", "--seat", SEAT_FILE, "--comfort-speeds", "120,200",
+                         "--speeds", "100:500:50", "--point", "M", "--json")
+    assert code == 0, err
+    (c,) = json.loads(out)["constraints"]
+    ref = speed_sweep(default_config().vehicle, [120.0, 200.0], ["M"], track=default_config().track, indices=["nva"],
+                      seat=read_seat(SEAT_FILE)).indices["nva"]
+    assert c["index"] == "nva" and c["base"] == pytest.approx(ref.max(), rel=1e-12)
+    assert c["satisfied"] and c["optimum"] <= 1.5 * (1 + 1e-3) and c["seat"].startswith("seat illustrative")
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--index", "nva"], "--index = nva is invalid: allowed is nva with --seat FILE only (it needs a seat "
+                         "transmissibility: --seat FILE of railride wz, map or optimize gives it)"),
+    (["--index", "rq", "--seat", "SEAT"], "--seat = 'SEAT' is invalid: allowed is only with --index nva (the --index "
+                                          "is wz_rq, rated on the floor)"),
+    (["--stability", "paper_coach", "--seat", "SEAT"], "--seat = 'SEAT' is invalid: allowed is only with a limit "
+                                                       "--subject-to nva<=LIMIT (no --subject-to is given)"),
+    (["--stability", "paper_coach", "--subject-to", "wz_rc_y<=2.5", "--seat", "SEAT"],
+     "allowed is only with a limit --subject-to nva<=LIMIT (the --subject-to is wz_rc_y, rated on the floor)"),
+    (["--stability", "paper_coach", "--subject-to", "nva<=1.5"],
+     "--subject-to = nva is invalid: allowed is nva with --seat FILE only"),
+    (["--index", "nva", "--seat", "no-such-seat.toml"], "seat file 'no-such-seat.toml' does not exist"),
+], ids=["nva-without-seat", "seat-without-nva", "stability-seat-without-limit", "seat-with-a-floor-limit",
+        "limit-nva-without-seat", "missing-seat-file"])
+def test_optimize_seat_refusals_are_one_line(capsys, args, message):
+    args = [str(SEAT_FILE) if a == "SEAT" else a for a in args]
+    vary = "dampers.yaw_damping=100e3:800e3" if "--stability" in args else "secondary_vertical_damping=20e3:60e3"
+    code, out, err = run(capsys, "optimize", "--vary", vary, "--speeds", "120", *args)
+    assert code == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert message.replace("SEAT", str(SEAT_FILE)) in err, err

@@ -14,7 +14,7 @@ from ..model.parameters import parameter_kind, parameter_unit
 from ..ranges import parse_number, parse_speeds
 from .common import emit, existing_file, note
 from .types import (
-    INDEX,
+    MAP_INDEX,
     SPEEDS,
     Parsed,
     bending_option,
@@ -23,7 +23,9 @@ from .types import (
     format_options,
     index_option,
     integer_type,
+    load_seat,
     method_option,
+    seat_option,
     speeds_option,
     track_option,
 )
@@ -88,7 +90,7 @@ def _study_output(text):
     if key in STABILITY_OUTPUTS or key in OUTPUT_ALIASES:
         return stability_output(key).key
     try:
-        return INDEX.convert(text, None, None)
+        return MAP_INDEX.convert(text, None, None)    # nva too: the study's results hold it if it had a seat
     except RailrideError:
         raise invalid("--quantity", repr(text), "", f"one of {', '.join(INDICES)} (or rq, rc), or of a stability "
                                                     f"study {', '.join(STABILITY_OUTPUTS)}") from None
@@ -227,7 +229,8 @@ _WITH_LIMITS = ("point", "track", "method")
 @click.option("--point", type=str, default="M", show_default=True,
               help="M, B1, B2, x=METRES, seat:N, a comma list (the maximum over them), worst (every 0.25 m of "
                    "the carbody) or seats (every passenger's seat of a described vehicle).")
-@index_option("rq", "The index minimised: rq or rc (Wz), or any study output (wz_rq, wz_rc, rms, ...).", INDEX)
+@index_option("rq", "The index minimised: rq or rc (Wz), or any study output (wz_rq, wz_rc, rms, ...), or nva "
+                   "(EN 12299's seated N_VA) with --seat.", MAP_INDEX)
 @track_option
 @method_option
 @click.option("--static-deflection", "static_deflection", multiple=True,
@@ -256,12 +259,15 @@ _WITH_LIMITS = ("point", "track", "method")
                    "comma list).")
 @click.option("--seed", type=integer_type("--seed", 0), default="0", show_default=True,
               help="Seed of the Sobol' start points.")
+@seat_option("Seat transmissibility TOML (as for railride wz): with --index nva, or a limit --subject-to nva<=LIMIT, "
+             "EN 12299's seated N_VA of that seat standing on the floor at each --point.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False, path_type=str), default=None,
               help="Write the index against speed, base and optimum, to this PNG (replacing a file only if "
                    "railride wrote it; with --stability the least damping ratio).")
 @format_options
 def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, track, method, static_deflection,
-                 stroke_limit, stability, maximize, subject_to, comfort_speeds, seed, plot_path, as_json, as_csv):
+                 stroke_limit, stability, maximize, subject_to, comfort_speeds, seed, seat_path, plot_path, as_json,
+                 as_csv):
     """Find the bounded parameters that minimise the maximum of an index over speed and points (scipy.optimize).
 
     Constraints on the suspension's working space are computed from the model:
@@ -278,9 +284,11 @@ def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, tra
         check_folder(Path(plot_path).parent, "--plot folder")
         if Path(plot_path).parent.is_dir():  # a folder still to create is made only when writing
             OutputWriter(Path(plot_path).parent, "--plot").preflight([Path(plot_path).name])
+    seated = [c.index for c in subject_to] if stability is not None else [index]
+    seat = _seat(seat_path, seated, "--subject-to" if stability is not None else "--index")
     if stability is not None:
         _optimize_stability(vary, speeds, stability, maximize, seed, plot_path, as_json, as_csv, subject_to,
-                            comfort_speeds)
+                            comfort_speeds, seat)
         return
     if maximize is not None:
         raise invalid("--maximize", repr(maximize), "", "only with --stability CASE (the ride's index is minimised: --index)")
@@ -292,7 +300,7 @@ def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, tra
     cfg = load_config(config_path, bending_frequency, track)
     note(getattr(cfg.track, "conversion", ""))
     result = minimize_max_index(cfg.vehicle, vary, speeds, point, index, cfg.track, method,
-                                static_deflection=static_deflection, stroke_limit=stroke_limit, seed=seed)
+                                static_deflection=static_deflection, stroke_limit=stroke_limit, seed=seed, seat=seat)
     if plot_path:
         write_figure(plot_path, result.plot())
     if not (as_json or as_csv):
@@ -300,8 +308,25 @@ def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, tra
     emit(result.to_pandas(), result.to_dict(), as_json, as_csv)
 
 
+def _seat(seat_path, indices, field):
+    """The seat of ``optimize --seat``: refused in one line without a seated index among ``indices`` (``field``
+    names them), and a seated index without it (:func:`railride.cli.types.load_seat`)."""
+    from ..comfort.indices import SEATED
+
+    seated = [q for q in indices if q in SEATED]
+    if seat_path is not None and not seated:
+        what = ("a limit --subject-to nva<=LIMIT" if field == "--subject-to" else "--index nva")
+        found = f"the {field} is {', '.join(indices)}, rated on the floor" if indices else f"no {field} is given"
+        raise invalid("--seat", repr(seat_path), "", f"only with {what} ({found})")
+    if seat_path is None and seated and field == "--subject-to":
+        from .types import SEAT_NEEDED
+
+        raise invalid(field, ", ".join(seated), "", f"{', '.join(seated)} with --seat FILE only ({SEAT_NEEDED})")
+    return load_seat(seat_path, seated)
+
+
 def _optimize_stability(vary, speeds, case_name, maximize, seed, plot_path, as_json, as_csv, subject_to=(),
-                        comfort_speeds=None):
+                        comfort_speeds=None, seat=None):
     """``optimize --stability CASE``: :func:`railride.study.optimize_stability.maximize_stability`; with
     ``--subject-to``, :func:`railride.study.optimize_stability.maximize_stability_subject_to`."""
     from ..io.outputs import write_figure
@@ -327,7 +352,7 @@ def _optimize_stability(vary, speeds, case_name, maximize, seed, plot_path, as_j
         note(getattr(spec, "conversion", ""))
         result = maximize_stability_subject_to(cfg.vehicle, vary, speeds, subject_to, comfort_speeds, ctx.params["point"],
                                                spec, ctx.params["method"], maximize or "critical_speed_kmh",
-                                               seed=seed, source=shorten(case_name))
+                                               seed=seed, source=shorten(case_name), seat=seat)
     else:
         case = resolve_case(case_name, field="--stability")
         result = maximize_stability(case, vary, speeds, maximize or "critical_speed_kmh", seed=seed)

@@ -111,7 +111,7 @@ INDEX_CHOICES = VERTICAL + LATERAL
 (:data:`railride.comfort.indices.SEATED`) is not among them: it needs a seat, ``--seat FILE`` of
 ``railride wz`` and ``railride map``."""
 
-SEAT_NEEDED = "it needs a seat transmissibility: --seat FILE of railride wz or railride map gives it"
+SEAT_NEEDED = "it needs a seat transmissibility: --seat FILE of railride wz, map or optimize gives it"
 """Why ``--index nva`` is refused (N_VA needs the seat pan's and backrest's accelerations)."""
 
 

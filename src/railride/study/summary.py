@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..comfort.indices import INDICES, comfort_index
+from ..comfort.indices import INDICES, SEATED, comfort_index
 from ..errors import InputError
 from ..io.outputs import OutputWriter, check_folder, portable_name
 from ..io.tables import csv_bytes
@@ -466,9 +466,11 @@ def _finish(out, names_written, table, oat, extremes, sobol, ds, quantity, point
         headline = (f"parameters ranked by their effect on the {target_label(quantity)} ({design} design, {sets} sets; "
                     f"{ds.attrs['case_kind']} case {ds.attrs['case']})")
     else:
-        form = json.loads(ds.attrs["study_json"]).get("method", "paper")
+        stored = json.loads(ds.attrs["study_json"])
+        form = stored.get("method", "paper")
+        seat = f"; seat {stored['seat']['name']}" if quantity in SEATED and "seat" in stored else ""
         headline = (f"parameters ranked by their effect on max {quantity} over speed at {point or 'the worst point'} "
-                    f"({design} design, {sets} sets; Wz {form} form: railride wz --help)")
+                    f"({design} design, {sets} sets; Wz {form} form: railride wz --help{seat})")
     return Report(tables, [out / name for name in names_written], quantity, point, design, headline)
 
 
