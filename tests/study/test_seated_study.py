@@ -125,7 +125,8 @@ def test_the_seat_is_relative_to_the_study_file(tmp_path):
 
 
 @pytest.mark.parametrize("keys, match", [
-    ({"seat": None}, "study.outputs has 'nva', which needs a seat transmissibility: give study.seat = \"FILE\""),
+    ({"seat": None}, "study.outputs has 'nva', which needs a seat transmissibility: give study.seat = \"FILE\" "
+                     r"\(a seat file, as for railride wz --seat\)"),
     ({"outputs": ["wz_rq"]}, "study.seat is given but study.outputs has no seated index: add nva to outputs"),
     ({"seat": "no-such-seat.toml"}, "seated.toml: study.seat = 'no-such-seat.toml': seat file 'no-such-seat.toml' "
                                     "does not exist"),

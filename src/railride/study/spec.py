@@ -650,7 +650,7 @@ def parse_study(data: dict, base: Config | None = None, source: str = "study", t
     if isinstance(outputs, list) and seat is None and any(q in SEATED for q in outputs):
         q = next(q for q in outputs if q in SEATED)
         raise _err(source, f"study.outputs has {q!r}, which needs a seat transmissibility: give study.seat = "
-                           "\"FILE\" (a seat file, e.g. examples/seat.toml)")
+                           "\"FILE\" (a seat file, as for railride wz --seat)")
     allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
     if not isinstance(outputs, list) or not outputs or any(q not in allowed for q in outputs):
         raise _err(source, f"study.outputs = {outputs!r} is invalid: allowed is a list of "
