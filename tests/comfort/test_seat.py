@@ -154,3 +154,15 @@ def test_a_bad_stored_seat_is_one_line(data, match):
     with pytest.raises(ConfigError, match=match) as exc:
         seat_from_dict(data)
     assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("axis", [AxisTransmissibility(), AxisTransmissibility.one_dof(4.0, 0.25),
+                                  AxisTransmissibility.table([0.0, 4.0], [1.0, 1.5])], ids=["rigid", "one-dof", "table"])
+def test_an_axis_pickled_equals_its_original_and_a_changed_one_does_not(axis):
+    import pickle
+
+    copy = pickle.loads(pickle.dumps(axis))
+    assert copy == axis and hash(copy) == hash(axis)
+    seat = SeatTransmissibility(pan_y=axis)
+    assert pickle.loads(pickle.dumps(seat)) == seat
+    assert AxisTransmissibility.one_dof(4.0, 0.26) != AxisTransmissibility.one_dof(4.0, 0.25)

@@ -113,12 +113,13 @@ def _number(value, field, unit, allowed, ok):
     return float(value)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class AxisTransmissibility:
     """One seat axis's transmissibility from the floor (module notes): a table, a one-DOF form or rigid.
 
     Validated on construction: a bad value raises :class:`~railride.errors.ConfigError` in one line naming
-    ``source`` and the field.
+    ``source`` and the field. Two axes are equal when their forms and numbers are (``to_dict``; the NaN of a
+    form's unused fields does not enter, so a copy, pickled or not, equals its original).
 
     Attributes
     ----------
@@ -244,6 +245,14 @@ class AxisTransmissibility:
         if self.kind == "one-dof":
             return one_dof_power(f, self.natural_frequency_hz, self.damping_ratio)
         return np.ones_like(f)
+
+    def __eq__(self, other):
+        if not isinstance(other, AxisTransmissibility):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    def __hash__(self):
+        return hash(repr(self.to_dict()))
 
     def to_dict(self):
         """The axis as plain JSON-able data: its form and only that form's numbers (no NaN), so that equal
