@@ -187,7 +187,8 @@ def _edge_values(limits):
 
 
 @pytest.mark.parametrize("name", ["wheelset_conicity", "dampers_yaw_damping", "dampers_yaw_series_stiffness",
-                                  "dampers_lateral_damping", "carbody_mass", "primary_height"])
+                                  "dampers_lateral_damping", "carbody_mass", "primary_height",
+                                  "carbody_half_width"])
 def test_field_limits_are_what_the_vehicle_accepts(name):
     """field_limits reads the same check the validation applies: each end is accepted or refused as it says."""
     from railride.model.lateral_vehicle import field_limits
@@ -208,3 +209,12 @@ def test_field_limits_of_an_unknown_or_boolean_field_is_refused():
         with pytest.raises(ParameterError, match=f"unknown lateral vehicle parameter '{name}'"):
             field_limits(name)
     assert field_limits("wheelset_conicity").doc.startswith("equivalent conicity")
+
+
+def test_a_carbody_half_width_beyond_any_loading_gauge_is_refused():
+    """15.525 m (a slipped decimal point of 1.5525 m) would rate floor points 10 m off the centre line."""
+    from railride.model.lateral_vehicle import field_limits
+
+    assert (field_limits("carbody_half_width").low, field_limits("carbody_half_width").high) == (0.0, 2.5)
+    with pytest.raises(ParameterError, match=r"half_width = 15.525 m is invalid: allowed is .*<= 2.5 m"):
+        PAPER_COACH.replace(carbody_half_width=15.525)

@@ -69,7 +69,10 @@ _CHECKS = {
     "modulus": dict(low=1e6, high=1e13), "poisson": dict(low=0.0, high=0.5),
     "reduction": dict(low=0.0, high=1.0, low_inclusive=False), "c33": dict(low=0.0, high=1e3),
     "gravitational": dict(low=-1e12, high=1e12), "offset": dict(low=0.0, high=10.0),
+    "width": dict(low=0.0, high=2.5, low_inclusive=False),
 }
+"""The range of each kind of lateral parameter; ``width``: a carbody half-width of at most 2.5 m, above the
+widest loading gauges' half-widths (the broad-gauge T gauge is some 3.75 m wide, UIC GC 3.15 m)."""
 
 
 def _p(section, key, default, unit, check, doc, source, required=True):
@@ -115,7 +118,7 @@ class LateralVehicle:
                                      "taken (railride.frequency.lateral)",
                                      "stated nominal value, a coach floor 1.2-1.3 m above the rail; not from a "
                                      "source", required=False)
-    carbody_half_width: float = _p("carbody", "half_width", 1.5525, "m", "length",
+    carbody_half_width: float = _p("carbody", "half_width", 1.5525, "m", "width",
                                    "half the carbody's width: the largest lateral offset y of a floor point",
                                    "25T: carbody width 3105 mm (zh.wikipedia, China Railway 25T coach)",
                                    required=False)
