@@ -282,3 +282,23 @@ def test_optimize_seat_refusals_are_one_line(capsys, args, message):
     code, out, err = run(capsys, "optimize", "--vary", vary, "--speeds", "120", *args)
     assert code == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err
     assert message.replace("SEAT", str(SEAT_FILE)) in err, err
+
+
+def test_sweep_report_of_a_lateral_study_ranks_its_first_output_by_default(capsys, tmp_path):
+    """A study without wz_rq (the lateral ride half of the yaw-damper example) is reported on its first output."""
+    coach = tmp_path / "coach.toml"
+    code, out, _ = run(capsys, "params", "--preset", "paper-lateral")
+    coach.write_text(out, encoding="utf-8")
+    study = tmp_path / "lat.toml"
+    study.write_text(textwrap.dedent("""\
+        [study]
+        speeds = [120, 160]
+        points = ["M"]
+        outputs = ["wz_rc_y", "wz_rq_y"]
+        [parameters]
+        "lateral.dampers_yaw_damping" = [150e3, 250e3]
+        """))
+    assert run(capsys, "sweep", study, "--config", coach, "--out", tmp_path / "res", "--workers", "1")[0] == 0
+    code, out, err = run(capsys, "sweep-report", tmp_path / "res", "--json")
+    assert code == 0, err
+    assert json.loads(out)["quantity"] == "wz_rc_y" and (tmp_path / "res" / "report_wz_rc_y_worst").is_dir()

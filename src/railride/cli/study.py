@@ -106,7 +106,8 @@ STUDY_OUTPUT = Parsed("output", _study_output)
               help="Report folder [default: RESULTS/report_QUANTITY_POINT; of a stability study RESULTS/report_QUANTITY].")
 @click.option("--quantity", type=STUDY_OUTPUT, default=None,
               help="The output ranked: any of the study's outputs (wz_rq, wz_rc, rms, nmv_z, ...; of a stability "
-                   "study critical_speed_kmh, least_damping) [default: wz_rq; a stability study's first output].")
+                   "study critical_speed_kmh, least_damping) [default: wz_rq if the study has it, else its first "
+                   "output].")
 @click.option("--point", type=str, default=None, help="Carbody point [default: the worst of the study's points].")
 @click.option("--contour", type=Parsed("a,b", _parse_pair), default=None,
               help="Two parameters A,B for the contour map [default: the two highest ranked].")
@@ -120,8 +121,9 @@ def sweep_report_cmd(results, out, quantity, point, contour, dpi, as_json, as_cs
 
     ds = open_results(results)
     stability = ds.attrs.get("study_kind") == "stability"
-    if quantity is None:
-        quantity = str(ds["quantity"].values[0]) if stability else "wz_rq"
+    if quantity is None:        # wz_rq when the study has it, else its first output
+        quantities = [str(q) for q in ds["quantity"].values]
+        quantity = quantities[0] if stability or "wz_rq" not in quantities else "wz_rq"
     if point is not None and stability:
         raise invalid("--point", repr(point), "", "none: a stability study has no carbody points")
     if point is not None:
