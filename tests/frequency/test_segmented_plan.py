@@ -90,3 +90,11 @@ def test_the_lateral_indices_agree_with_a_fine_uniform_grid(speed):
     g = floor_acceleration_psd(COACH, speed, "B1", frequency_hz=f).values
     assert float(values["rms_y"][0, 0]) == pytest.approx(float(np.sqrt(2 * np.trapezoid(g, f))), rel=1e-3)
     assert float(values["wz_rq_y"][0, 0]) == pytest.approx(float(wz_from_psd(f, g, "rq_y", "paper")), rel=1e-3)
+
+
+def test_an_unstable_speed_is_refused_naming_the_critical_speed():
+    from railride.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"^speed = 500 km/h is invalid: allowed is a speed below the linear "
+                                             r"critical speed 487\.0 km/h \(bogie hunting, in phase, 4\.900 Hz"):
+        lateral_indices(COACH, [160.0, 500.0], ["M"], quantities=("wz_rq_y",))

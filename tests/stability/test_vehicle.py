@@ -185,3 +185,14 @@ def test_a_carbody_with_no_lateral_restraint_is_named():
     data["traction"]["lateral_stiffness"] = 0.0
     with pytest.raises(RailrideError, match="the body 'carbody' has no lateral restraint"):
         case_from_dict(data)
+
+
+def test_the_critical_speed_below_a_speed_is_the_fine_grid_s():
+    """``critical_speed_below`` (a 10 km/h grid up to the speed, refined by Brent) against a 1 km/h grid: the same
+    crossing to the refinement's 0.01 km/h; below the critical speed it says stable."""
+    from railride.stability.analysis import critical_speed_below
+
+    system = PAPER_COACH.system()
+    coarse, fine = critical_speed_below(system, 500.0), critical_speed(system, np.arange(10.0, 501.0))
+    assert coarse.status == fine.status == "critical" and abs(coarse.speed_kmh - fine.speed_kmh) < 0.02
+    assert critical_speed_below(system, 400.0).status == "stable"

@@ -143,3 +143,12 @@ def test_bad_inputs_are_one_line():
     plane = lateral_plane(COACH, 100.0, FS)
     with pytest.raises(InputError, match="u = array of shape"):
         simulate_lateral_response(plane, np.zeros((5, 3)), np.zeros((1, plane.n_states)))
+
+
+@pytest.mark.parametrize("call", [lambda c: lateral_plane(c, 500.0, FS), lambda c: lateral_settle_time(c, 500.0)],
+                         ids=["plane", "settle-time"])
+def test_a_run_above_the_critical_speed_is_refused_naming_it(call):
+    with pytest.raises(InputError, match=r"^speed = 500 km/h is invalid: allowed is a speed at which the lateral "
+                                         r"plane is stable, below the linear critical speed 487\.0 km/h \(bogie "
+                                         r"hunting, in phase"):
+        call(preset("paper-lateral"))

@@ -89,9 +89,12 @@ def _poles(vehicle, system, v):
     if bad.size:
         k = int(bad[0])
         lam = poles[k, int(np.argmax(poles[k].real))]
-        raise invalid("speed", f"{v[k] * 3.6:g}", "km/h", "a speed below the linear critical speed: the lateral plane "
-                      f"is unstable there (an eigenvalue {lam.real:.3g}{lam.imag:+.3g}j rad/s, "
-                      f"{abs(lam.imag) / (2 * np.pi):.3g} Hz; railride stability finds the critical speed)",
+        from ..stability.analysis import critical_speed_below  # the stability tools on this refusal's path only
+
+        crit = critical_speed_below(system, v[k] * 3.6).describe()
+        raise invalid("speed", f"{v[k] * 3.6:g}", "km/h", f"a speed below the {crit}: "
+                      f"the lateral plane is unstable there (an eigenvalue {lam.real:.3g}{lam.imag:+.3g}j rad/s, "
+                      f"{abs(lam.imag) / (2 * np.pi):.3g} Hz; railride stability gives its root locus)",
                       ParameterError)
     return poles, np.linalg.eigvals(state_space(assemble(vehicle))[0])
 

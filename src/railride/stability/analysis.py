@@ -54,6 +54,7 @@ __all__ = [
     "root_locus",
     "CriticalSpeed",
     "critical_speed",
+    "critical_speed_below",
     "StabilityMap",
     "stability_map",
     "mode_names",
@@ -734,6 +735,33 @@ def critical_speed(system, speeds_kmh, locus: RootLocus | None = None) -> Critic
     if locus is None:
         return _critical_at(system, v, _first_unstable(system, v)[0])
     return _critical_from_growth(system, v, np.nanmax(locus.eigenvalues.real, axis=1))
+
+
+def critical_speed_below(system, speed_kmh, step_kmh=10.0) -> CriticalSpeed:
+    """The linear critical speed at or below ``speed_kmh``: :func:`critical_speed` on the grid
+    ``step_kmh, 2 step_kmh, …, speed_kmh``, refined to 0.01 km/h (what a refusal at an unstable speed names).
+
+    Parameters
+    ----------
+    system : LateralSystem
+        The system.
+    speed_kmh : float
+        The highest speed searched [km/h].
+    step_kmh : float
+        The grid's step [km/h].
+
+    Returns
+    -------
+    CriticalSpeed
+
+    Examples
+    --------
+    >>> from railride.vehicle_file import preset
+    >>> critical_speed_below(preset("paper-lateral").lateral_system(), 500.0).describe()
+    'linear critical speed 487.0 km/h (bogie hunting, in phase, 4.900 Hz, wavelength 27.61 m)'
+    """
+    top = float(speed_kmh)
+    return critical_speed(system, np.unique(np.append(np.arange(float(step_kmh), top, float(step_kmh)), top)))
 
 
 def damping_and_critical_speed(system, speeds_kmh):

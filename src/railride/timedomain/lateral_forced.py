@@ -144,14 +144,23 @@ def lateral_plane(vehicle, speed_kmh, fs) -> LateralPlane:
     speed = _speed(speed_kmh)
     a, b0, b1 = _state(system, speed)
     model = discretize_forced(a, b0, b1, fs)
-    worst = model.eigenvalues[np.argmax(model.eigenvalues.real)]
-    if worst.real >= 0:
-        raise InputError(f"speed = {speed_kmh:g} km/h is invalid: allowed is a speed at which the lateral plane is "
-                         f"stable (here an eigenvalue has Re s = {worst.real:.4g} 1/s at {abs(worst.imag) / 2 / math.pi:.4g} "
-                         f"Hz: the vehicle hunts; railride stability gives the critical speed); a run over a random "
-                         f"track needs every mode to decay")
+    _require_stable(system, speed_kmh, model.eigenvalues)
     return LateralPlane(system, speed, model, np.asarray(system.input_positions, dtype=float),
                         np.asarray(system.input_half_distances, dtype=float))
+
+
+def _require_stable(system, speed_kmh, eigenvalues):
+    """One line naming the linear critical speed when an eigenvalue ``s`` [1/s] of the lateral plane's ``A(V)`` does
+    not decay at ``speed_kmh``."""
+    worst = eigenvalues[np.argmax(eigenvalues.real)]
+    if worst.real >= 0:
+        from ..stability.analysis import critical_speed_below  # the stability tools on this refusal's path only
+
+        crit = critical_speed_below(system, float(speed_kmh)).describe()
+        raise InputError(f"speed = {speed_kmh:g} km/h is invalid: allowed is a speed at which the lateral plane is "
+                         f"stable, below the {crit} (here an eigenvalue has Re s = {worst.real:.4g} 1/s at "
+                         f"{abs(worst.imag) / 2 / math.pi:.4g} Hz: the vehicle hunts); a run over a random "
+                         f"track needs every mode to decay")
 
 
 def lateral_settle_time(vehicle, speed_kmh, decay=1e-3):
@@ -182,10 +191,9 @@ def lateral_settle_time(vehicle, speed_kmh, decay=1e-3):
     """
     system = _system(vehicle)
     speed = _speed(speed_kmh)
-    rate = float(np.min(-np.linalg.eigvals(_state(system, speed)[0]).real))
-    if rate <= 0:
-        raise InputError(f"speed = {speed_kmh:g} km/h is invalid: allowed is a speed at which the lateral plane is "
-                         "stable (a mode does not decay: the vehicle hunts)")
+    eigenvalues = np.linalg.eigvals(_state(system, speed)[0])
+    _require_stable(system, speed_kmh, eigenvalues)
+    rate = float(np.min(-eigenvalues.real))
     if not 0 < decay < 1:
         raise invalid("decay", decay, "", "0 < decay < 1")
     return math.log(1.0 / decay) / rate
