@@ -29,3 +29,13 @@ def test_bad_floor_points_are_one_line(call, message):
     with pytest.raises(RailrideError, match=message) as e:
         call()
     assert "\n" not in str(e.value)
+
+
+def test_a_lone_offset_where_a_centre_line_point_is_asked_says_so():
+    """``railride map --points M,y=1.2`` splits into M and y=1.2: the refusal says the map's points are on the
+    centre line and how an offset is written where one is taken."""
+    from railride.model.points import resolve_point
+
+    with pytest.raises(RailrideError, match=r"^point = 'y=1\.2' is invalid: allowed is M, B1, B2 or x=METRES, a point "
+                                            r"on the centre line \(.*an offset follows its point: M,y=1\.2\)$"):
+        resolve_point(Vehicle(lateral=PAPER_COACH), "y=1.2")

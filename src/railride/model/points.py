@@ -72,6 +72,9 @@ def resolve_point(params, point):
         if key.lower() in attached:
             return key.lower(), attached[key.lower()][1]
         m = _X_RE.match(key)
+        if not m and key.lower().startswith("y") and "=" in key:
+            raise invalid("point", repr(point), "", f"{allowed}, a point on the centre line (where a command takes "
+                          "points off it, railride wz and simulate, an offset follows its point: M,y=1.2)")
         if not m:
             raise invalid("point", repr(point), "", allowed)
         raw = m.group(1)
