@@ -344,7 +344,9 @@ def test_track_analyze_of_a_four_channel_file(tmp_path, capsys):
     assert json.loads(out)["channel"] == "gauge" and read_psd_table(table, outside="zero").channel == "gauge"
     code = run_main(cli, ["track", "analyze", path, "--psd-out", str(tmp_path / "none.csv")])
     out, err = capsys.readouterr()
-    assert code == 2 and err.count("\n") == 1 and "--channel" in err and not (tmp_path / "none.csv").exists()
+    assert code == 2 and err.count("\n") == 1 and not (tmp_path / "none.csv").exists()
+    assert err.rstrip().endswith("--channel = missing is invalid: allowed is one of level, alignment, cross-level, "
+                                 "gauge with --psd-out (a PSD table holds one channel of the four-channel record)"), err
     code = run_main(cli, ["track", "analyze", str(EXAMPLES / "level.csv"), "--channel", "gauge"])
     out, err = capsys.readouterr()
     assert code == 2 and err.count("\n") == 1 and "'level'" in err

@@ -145,6 +145,10 @@ def analyze_profile_cmd(file, units, column, position_column, channel, segment, 
     target = None if plot_path is None else check_output(plot_path, "--plot", _PNG)[0]
     table_target = None if psd_out is None else check_output(psd_out, "--psd-out", _CSV)[0]
     record = read_track(file, units, position_column, column)
+    channels = getattr(record, "channels", ())
+    if table_target is not None and channel is None and len(channels) > 1:
+        raise invalid("--channel", "missing", "", f"one of {', '.join(channels)} with --psd-out (a PSD table holds one "
+                      "channel of the four-channel record)")
     result = analyze_profile(record, segment, confidence, channel=channel)
     if table_target is not None:
         write_file(table_target, result.table_text().encode(), "--psd-out")

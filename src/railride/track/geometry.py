@@ -542,7 +542,7 @@ class TrackAnalysis:
             A channel of the record; required.
         """
         if channel is None:
-            raise invalid("channel", "None", "", "a channel for a PSD table, which holds one: "
+            raise invalid("channel", "missing", "", "a channel for a PSD table, which holds one: "
                           + ", ".join(self.channels) + " (railride track analyze --channel)")
         return self.analysis(channel).table_text()
 
