@@ -105,6 +105,18 @@ def test_profile_messages_never_quote_the_file(capsys, tmp_path):
         assert "secret-first-line" not in line, line
 
 
+@pytest.mark.parametrize("text", ["", "# a comment only\n"], ids=["empty", "comment-only"])
+@pytest.mark.parametrize("command", [["track", "analyze"], ["simulate", "--speed", "100", "--length", "1000",
+                                                            "--out", "OUT", "--track-profile"]],
+                         ids=["track-analyze", "simulate"])
+def test_an_empty_record_says_what_is_allowed(capsys, tmp_path, text, command):
+    p = write(tmp_path, "empty.csv", text)
+    args = [str(tmp_path / "run.csv") if a == "OUT" else a for a in command]
+    code, _, err = run(capsys, *args, p)
+    line = one_line(code, err, "is empty: allowed is a CSV file with a header row")
+    assert "EmptyDataError" not in line and not (tmp_path / "run.csv").exists()
+
+
 # ----- item 14: track analyze -------------------------------------------------------------------------
 def _record(tmp_path, x, eta, name="r.csv", column="eta_mm"):
     lines = [f"x_m,{column}"] + [f"{float(a)!r},{float(b)!r}" for a, b in zip(x, eta)]

@@ -302,6 +302,9 @@ def _header_columns(p, where):
         return [str(c).strip() for c in pd.read_csv(p, comment="#", nrows=0).columns]
     except FileNotFoundError:
         raise InputError(f"{where} does not exist") from None
+    except pd.errors.EmptyDataError:
+        raise InputError(f"{where} is empty: allowed is a CSV file with a header row (x_m and the channels' "
+                         "columns) and data rows") from None
     except read_errors as exc:
         raise InputError(f"{where} cannot be read as CSV ({type(exc).__name__})") from None
 
