@@ -1,8 +1,10 @@
-"""railride: vertical ride of railway vehicles.
+"""railride: ride and stability of railway vehicles.
 
-A 15-DOF vehicle–track model (flexible carbody, two bogies, four wheelsets
-and an equivalent track) in the frequency domain, Sperling Wz indices for
-ride quality and ride comfort, and the tools around them.
+The vertical plane: a 15-DOF vehicle–track model (flexible carbody, two bogies,
+four wheelsets and an equivalent track). The lateral plane: lateral, roll and yaw
+of the same vehicle with Kalker's linear wheel–rail contact, for hunting stability
+and lateral ride. Both in the frequency and the time domain, rated by Sperling Wz,
+EN 12299 and ISO 2631-1, with the tools around them.
 
 Every name below is loaded on first use (PEP 562), so that ``import railride``
 and ``railride --help`` do not pay for scipy, pandas or matplotlib.

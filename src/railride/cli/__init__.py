@@ -42,7 +42,7 @@ COMMAND_MODULES: dict[str, str] = {
 COMMAND_HELP: dict[str, str] = {
     "params": "Print the vehicle parameters as TOML, with units in comments.",
     "modes": "Natural frequencies, damped frequencies and damping ratios of all modes.",
-    "wz": "Sperling Wz (RQ, RC) and the EN 12299 / ISO 2631-1 vertical indices over speed.",
+    "wz": "Sperling Wz (RQ, RC) and the EN 12299 / ISO 2631-1 indices over speed, both planes.",
     "psd": "Carbody acceleration PSD [(m/s^2)^2/(rad/s)] at one point and speed.",
     "frf": "Magnitude of the carbody acceleration FRF [(m/s^2)/m] at one point and speed.",
     "reproduce": "Write the paper's Tables 1-2 and Figures 2-15, their data, findings and index.html.",
@@ -52,7 +52,7 @@ COMMAND_HELP: dict[str, str] = {
     "sweep": "Run a resumable parameter study: Wz RQ/RC and RMS for every parameter set and speed.",
     "sweep-report": "Rank parameters by their effect on max Wz (OAT, Sobol'), maps and best/worst sets.",
     "optimize": "Find the bounded parameters that minimise the maximum of an index over speed and points.",
-    "track": "Track spectra (library, tables, rational) and measured longitudinal level: show, analyze.",
+    "track": "Track spectra in four channels (library, tables, rational) and measured records: show, analyze.",
     "explore": "Interactive ride explorer in the browser: move a parameter, see every view update.",
     "map": "A comfort index over carbody position x speed: CSV, worst position per speed, PNG heat map.",
     "stability": "Hunting stability of a wheelset, bogie or vehicle: root locus, critical speed, conicity map.",
@@ -82,7 +82,8 @@ class _LazyGroup(click.Group):
 @click.group(cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(version=__version__, prog_name="railride")
 def cli():
-    """railride: vertical ride of railway vehicles (15-DOF model, Sperling Wz, EN 12299, ISO 2631)."""
+    """railride: ride and stability of railway vehicles (vertical and lateral planes, Sperling Wz, EN 12299, ISO 2631,
+    hunting)."""
 
 
 def main(argv=None):

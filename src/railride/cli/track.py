@@ -26,7 +26,7 @@ _UNITS = ["m2-per-rad", "cm2-per-rad", "m2-per-cycle", "mm2-per-cycle"]
 
 @click.group("track")
 def track_group():
-    """Track spectra (library, tables, rational) and measured longitudinal level.
+    """Track spectra in four channels (library, tables, rational) and measured records.
 
     railride track show NAME... prints, compares and plots spectra; railride track analyze FILE estimates a
     measured record's PSD. Units and conventions: railride track show --help.
