@@ -274,8 +274,10 @@ def test_optimize_stability_subject_to_nva(capsys):
     (["--stability", "paper_coach", "--subject-to", "nva<=1.5"],
      "--subject-to = nva is invalid: allowed is nva with --seat FILE only"),
     (["--index", "nva", "--seat", "no-such-seat.toml"], "seat file 'no-such-seat.toml' does not exist"),
+    (["--subject-to", "nva<=1.5", "--seat", "SEAT"], "--subject-to = 'nva<=1.5' is invalid: allowed is only with "
+                                                     "--stability VEHICLE"),
 ], ids=["nva-without-seat", "seat-without-nva", "stability-seat-without-limit", "seat-with-a-floor-limit",
-        "limit-nva-without-seat", "missing-seat-file"])
+        "limit-nva-without-seat", "missing-seat-file", "limit-nva-with-seat-without-stability"])
 def test_optimize_seat_refusals_are_one_line(capsys, args, message):
     args = [str(SEAT_FILE) if a == "SEAT" else a for a in args]
     vary = "dampers.yaw_damping=100e3:800e3" if "--stability" in args else "secondary_vertical_damping=20e3:60e3"

@@ -284,9 +284,8 @@ def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, tra
         check_folder(Path(plot_path).parent, "--plot folder")
         if Path(plot_path).parent.is_dir():  # a folder still to create is made only when writing
             OutputWriter(Path(plot_path).parent, "--plot").preflight([Path(plot_path).name])
-    seated = [c.index for c in subject_to] if stability is not None else [index]
-    seat = _seat(seat_path, seated, "--subject-to" if stability is not None else "--index")
     if stability is not None:
+        seat = _seat(seat_path, [c.index for c in subject_to], "--subject-to")
         _optimize_stability(vary, speeds, stability, maximize, seed, plot_path, as_json, as_csv, subject_to,
                             comfort_speeds, seat)
         return
@@ -297,6 +296,7 @@ def optimize_cmd(vary, config_path, bending_frequency, speeds, point, index, tra
                       "on maximising the critical speed)")
     if click.get_current_context().get_parameter_source("comfort_speeds") is not click.core.ParameterSource.DEFAULT:
         raise InputError("--comfort-speeds is only used with --stability VEHICLE --subject-to INDEX<=LIMIT")
+    seat = _seat(seat_path, [index], "--index")   # after the refusals of --stability's own options: they name the mistake
     cfg = load_config(config_path, bending_frequency, track)
     note(getattr(cfg.track, "conversion", ""))
     result = minimize_max_index(cfg.vehicle, vary, speeds, point, index, cfg.track, method,
