@@ -6,6 +6,7 @@ form ∫₀^∞ |T|² df = π f_n (1 + 4ζ²) / (4ζ) (the H2 integral of (2ζω
 times the floor's; every bad value is one line naming the field, the value, its unit and what is allowed.
 """
 
+import json
 import math
 from pathlib import Path
 
@@ -166,3 +167,10 @@ def test_an_axis_pickled_equals_its_original_and_a_changed_one_does_not(axis):
     seat = SeatTransmissibility(pan_y=axis)
     assert pickle.loads(pickle.dumps(seat)) == seat
     assert AxisTransmissibility.one_dof(4.0, 0.26) != AxisTransmissibility.one_dof(4.0, 0.25)
+
+
+def test_a_table_from_minus_zero_hz_equals_and_hashes_as_from_zero():
+    """-0.0 == 0.0, so the two tables are equal: their hashes and dicts (a study's hash) must be too."""
+    a, b = AxisTransmissibility.table([-0.0, 4.0], [1.0, 1.5]), AxisTransmissibility.table([0.0, 4.0], [1.0, 1.5])
+    assert a == b and hash(a) == hash(b)
+    assert json.dumps(a.to_dict()) == json.dumps(b.to_dict())

@@ -168,7 +168,7 @@ class AxisTransmissibility:
                 if not (math.isfinite(v) and v <= MAGNITUDE_LIMIT):
                     raise invalid(f"{s}.magnitude[{i}]", f"{v:g}", "1", f"finite, between 0 and {MAGNITUDE_LIMIT:g}",
                                   ConfigError)
-            object.__setattr__(self, "frequency_hz", tuple(float(v) for v in f))
+            object.__setattr__(self, "frequency_hz", tuple(float(v) + 0.0 for v in f))   # -0.0 is 0.0: one hash
             object.__setattr__(self, "magnitude", tuple(float(v) for v in t))
         elif self.frequency_hz or self.magnitude:
             raise invalid(f"{s}: frequency_hz", "given", "", f"a table only (this axis is {self.kind})", ConfigError)
