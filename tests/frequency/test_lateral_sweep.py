@@ -3,7 +3,8 @@
 Facts: the plan's integrals against an independent per-speed PSD (floor_acceleration_psd) on a fine uniform grid;
 the exact scaling with track quality (every channel's A times k: Wz × k^0.15 in both forms, the r.m.s. and every
 EN 12299 / ISO 2631-1 index × √k, since the 5-s mean square's gamma law keeps its shape); the sweep engine's
-vertical numbers unchanged by asking lateral ones too; refusals in one line.
+vertical numbers unchanged by asking lateral ones too; speeds of two plan groups, solved on the union of their
+grids, equal the PSDs solved on each group's own grid; refusals in one line.
 """
 
 import dataclasses
@@ -190,3 +191,34 @@ def test_a_library_entrys_level_spectrum_brings_its_lateral_channels():
     assert all(np.array_equal(by_name[q], by_object[q]) for q in by_name)
     with pytest.raises(RailrideError, match=r"^track = custom is invalid: allowed is a track with the alignment"):
         lateral_indices(COACH, [120.0], ["M"], track_spectrum("good").scaled(2.0), quantities=("wz_rc_y",))
+
+
+@pytest.mark.parametrize("points", [["M", "B1"], ["M,y=1.2"], ["x=1", "x=6", "x=13.2", "x=20", "x=25"]],
+                         ids=["centre", "off-centre", "many-from-three"])
+def test_speeds_of_two_plan_groups_equal_the_psds_solved_on_each_groups_own_grid(points):
+    """The speed-free part is solved once on the union of the groups' grids and each group takes its rows: the
+    indices equal those of floor_psd_sweep and longitudinal_psd solved on each group's own grid alone (the
+    same frequencies, so to round-off), N_VA through a seat too."""
+    from railride.comfort.predicted import IntervalKernel
+    from railride.comfort.seat import AxisTransmissibility, SeatTransmissibility
+    from railride.comfort.three_axis import seated_comfort
+    from railride.frequency.lateral import floor_psd_sweep
+    from railride.frequency.lateral_sweep import lateral_plans
+
+    speeds = np.array([160.0, 25.0, 240.0])
+    groups = lateral_plans(COACH, speeds)
+    assert len(groups) == 2                                    # 25 km/h has a plan of its own
+    seat = SeatTransmissibility(pan_y=AxisTransmissibility.one_dof(1.5, 0.2), pan_z=AxisTransmissibility.one_dof(5, 0.3))
+    names = ("nmv", "nvd", "a_v", "a_xp95")
+    values, _ = lateral_indices(COACH, speeds, points, quantities=names + ("wz_rq_y", "nva"), seat=seat)
+    for plan, idx in groups:
+        f, sl, wz_w, rms_w = plan.grid()
+        v = speeds[idx]
+        gy = floor_psd_sweep(COACH, v, points, frequency_hz=f).values
+        gz = floor_psd_sweep(COACH, v, points, direction="z", frequency_hz=f).values
+        gx = longitudinal_psd(COACH, v, points, frequency_hz=f)
+        kernel = IntervalKernel(f)
+        ref = three_axis_indices(f, gx, gy, gz, rms_w, names, kernel=kernel)
+        ref |= seated_comfort(f, gx, gy, gz, seat, rms_w, ("nva",), kernel=kernel)
+        for q in names + ("nva",):
+            np.testing.assert_allclose(values[q][idx], ref[q], rtol=1e-9, err_msg=q)
