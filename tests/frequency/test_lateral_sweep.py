@@ -222,3 +222,19 @@ def test_speeds_of_two_plan_groups_equal_the_psds_solved_on_each_groups_own_grid
         ref |= seated_comfort(f, gx, gy, gz, seat, rms_w, ("nva",), kernel=kernel)
         for q in names + ("nva",):
             np.testing.assert_allclose(values[q][idx], ref[q], rtol=1e-9, err_msg=q)
+
+
+@pytest.mark.parametrize("points", [["M", "B1"], ["M,y=1.2", "B2,y=-1"], ["x=1", "x=6", "x=13.2", "x=20", "x=25"]],
+                         ids=["centre", "off-centre", "many-from-three"])
+def test_the_floor_psds_in_blocks_of_speeds_give_the_indices_of_one_block(monkeypatch, points):
+    """The PSDs are formed block by block of speeds (bounded memory for many points): three speeds per block give
+    the indices of the whole sweep in one block, to round-off."""
+    import railride.frequency.lateral_sweep as ls
+
+    speeds = np.arange(100.0, 180.0, 10.0)
+    names = ("wz_rc_y", "nmv", "nvd", "a_v")
+    whole, _ = lateral_indices(COACH, speeds, points, quantities=names)
+    monkeypatch.setattr(ls, "_BLOCK_VALUES", 3 * 831 * len(points))
+    blocked, _ = lateral_indices(COACH, speeds, points, quantities=names)
+    for q in names:
+        np.testing.assert_allclose(blocked[q], whole[q], rtol=1e-12, err_msg=q)

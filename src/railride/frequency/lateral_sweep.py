@@ -17,7 +17,10 @@ The sweep engine (:class:`railride.frequency.sweep.SweepEngine`) evaluates the i
    longitudinal ``a_x`` from the sections' pitch and bending slope (:func:`longitudinal_psd`). What does not
    depend on the speed (the split engine's ``Z0⁻¹`` and eigen-decompositions, the vertical model's receptances)
    is solved once on the union of the groups' grids, which share most of their points (on the coach over
-   20-250 km/h 1431 frequencies for plans of 1415 and 831), and each group takes its rows.
+   20-250 km/h 1431 frequencies for plans of 1415 and 831), and each group takes its rows; the PSDs are then
+   formed block by block of speeds (some 32 MB each, so a map of a carbody with lateral modes stays bounded).
+   Off the centre line the vertical and longitudinal PSDs, which take the roll's and the yaw's shares, are
+   :func:`~railride.frequency.lateral.floor_psd_sweep`'s per block.
 3. The indices: ``wz_rq_y``, ``wz_rc_y`` with the lateral weightings (:func:`~railride.comfort.sperling.wz_kernel`,
    the Wz form of the sweep; docs/theory/lateral-comfort.md §1) over the Wz band, ``rms_y`` over the RMS band
    (paper eqs. 42-43), and the EN 12299 / ISO 2631-1 three-axis indices of
@@ -313,21 +316,24 @@ def _floor_psds(shared, speeds, f):
     system, vehicle, points, track = shared.system, shared.vehicle, shared.points, shared.track
     w = 2 * np.pi * f
     v_all = speeds / 3.6
-    if not shared.many:
-        gy = _split_psd(system, factors, v_all, shared.autos, shared.cross)
-        gz = gx = None
-        if shared.vertical:
-            if shared.centre:
-                g = shared.level.temporal_psd(w[:, None], v_all[None, :])[:, :, None]
-                gz, gx = vert.power(v_all) * g, along.power(v_all) * g
-            else:               # off the centre line: the roll's share in z, the yaw's in x
-                gz, gx = (floor_psd_sweep(vehicle, speeds, points, track, d, f, system=system).values
-                          for d in ("z", "x"))
-        yield slice(0, speeds.size), gy, gz, gx
+    step = max(1, _BLOCK_VALUES // (f.size * len(points)))
+    if not shared.many:             # block by block of speeds: many points (a map of a carbody with lateral modes)
+        for k in range(0, speeds.size, step):
+            block = slice(k, min(k + step, speeds.size))
+            v = v_all[block]
+            gy = _split_psd(system, factors, v, shared.autos, shared.cross)
+            gz = gx = None
+            if shared.vertical:
+                if shared.centre:
+                    g = shared.level.temporal_psd(w[:, None], v[None, :])[:, :, None]
+                    gz, gx = vert.power(v) * g, along.power(v) * g
+                else:               # off the centre line: the roll's share in z, the yaw's in x
+                    gz, gx = (floor_psd_sweep(vehicle, speeds[block], points, track, d, f, system=system).values
+                              for d in ("z", "x"))
+            yield block, gy, gz, gx
         return
     g3 = _split_psd(system, factors, v_all, shared.autos, shared.cross)
     lagrange = _lagrange(shared.nodes, shared.x)                                  # (npts, 3)
-    step = max(1, _BLOCK_VALUES // (f.size * len(points)))
     for k in range(0, speeds.size, step):
         block = slice(k, min(k + step, speeds.size))
         gy = np.maximum(g3[:, block] @ lagrange.T, 0.0)          # round-off below a filtering zero: not < 0
