@@ -455,10 +455,13 @@ class OptimizationResult:
         over = self.point if len(self.points) == 1 else (
             f"{len(self.points)} points (worst: base {self.base_point}, optimum {self.point})")
         word = "lower" if self.change < 0 else "higher" if self.change > 0 else "unchanged"
+        check = ("checked with the batched solver" if comfort_index(self.index).direction == "z" and
+                 comfort_index(self.index).position == "floor" else
+                 "re-evaluated at its point alone (the lateral plane has one solver)")
         lines = [f"minimise max over {len(self.speeds_kmh)} speeds of {self.label}{form} at {over}: "
                  f"base {self.objective_base:.4f} -> optimum {self.objective_optimum:.4f} "
-                 f"(change {self.change:+.4f}, {-self.improvement_percent:+.2f} %: {word}; optimum checked "
-                 f"with the batched solver: {self.objective_reference:.4f}), {self.n_evaluations} evaluations"]
+                 f"(change {self.change:+.4f}, {-self.improvement_percent:+.2f} %: {word}; optimum {check}: "
+                 f"{self.objective_reference:.4f}), {self.n_evaluations} evaluations"]
         if self.seat:
             lines.append(self.seat)
         for c in self.constraints:
