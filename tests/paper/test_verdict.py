@@ -142,6 +142,20 @@ def test_cli_report_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert "position step" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("args, said", [(["--speeds", "490"], "critical speed"),
+                                        (["--position-step", "0"], "position step"),
+                                        (["--position-step", "0.001"], "at most 1000 positions")],
+                         ids=["unstable-speed", "zero-step", "too-many-positions"])
+def test_cli_report_refusal_leaves_no_folder(tmp_path, capsys, args, said):
+    """A refusal, before the work (the position step) or during it (a speed above the lateral critical speed),
+    leaves no output folder behind, as ``railride map`` does."""
+    out = tmp_path / "new" / "rep"
+    assert run_main(cli, ["report", "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and said in err
+    assert not (tmp_path / "new").exists()
+
+
 def test_seats_of_a_described_vehicle_are_verdict_points():
     from railride.model.vehicle import Passenger, Vehicle
 

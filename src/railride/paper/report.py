@@ -325,9 +325,10 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
                          command="railride reproduce"):
     """``railride report``: the vehicle's verdict, its data files, its figure and ``index.html`` in ``out_dir``.
 
-    The folder is checked (``OutputWriter.preflight``: a file railride did not write is never replaced)
-    before the verdict is computed; the files (``railride.paper.verdict.VERDICT_FILES``,
-    ``verdict_positions.png``, ``index.html``) are written together at the end.
+    The position step and the passenger area are checked, then the folder (``OutputWriter.preflight``: a file
+    railride did not write is never replaced), before the verdict is computed; the files
+    (``railride.paper.verdict.VERDICT_FILES``, ``verdict_positions.png``, ``index.html``) are written together
+    at the end. A refusal or failure on the way removes the folder if this call created it.
 
     Parameters
     ----------
@@ -353,14 +354,18 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
     (Verdict, list of str)
         The verdict and the names of the files written.
     """
-    from ..io.outputs import OutputWriter
-    from .verdict import VERDICT_FILES, vehicle_verdict, write_verdict
+    from ..io.outputs import OutputWriter, check_folder
+    from .verdict import VERDICT_FILES, check_search, vehicle_verdict, write_verdict
 
-    writer = OutputWriter(out_dir)
-    writer.preflight([*VERDICT_FILES, "verdict_positions.png", "index.html"])
-    verdict = vehicle_verdict(vehicle, track, speeds_kmh, position_step_m=position_step_m, source=source,
-                              passenger_area=passenger_area)
-    write_verdict(writer, verdict)
-    writer.add_figure("verdict_positions.png", verdict.plot(), dpi=150)
-    writer.add("index.html", verdict_page(verdict, source, image="verdict_positions.png", command=command).encode("utf-8"))
-    return verdict, writer.commit()
+    check_search(vehicle, position_step_m, passenger_area)
+    check_folder(out_dir, "--out folder")
+    with OutputWriter(out_dir) as writer:       # a refusal or failure from here on removes a folder it created
+        writer.preflight([*VERDICT_FILES, "verdict_positions.png", "index.html"])
+        verdict = vehicle_verdict(vehicle, track, speeds_kmh, position_step_m=position_step_m, source=source,
+                                  passenger_area=passenger_area)
+        write_verdict(writer, verdict)
+        writer.add_figure("verdict_positions.png", verdict.plot(), dpi=150)
+        writer.add("index.html", verdict_page(verdict, source, image="verdict_positions.png",
+                                              command=command).encode("utf-8"))
+        files = writer.commit()
+    return verdict, files

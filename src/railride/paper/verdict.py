@@ -36,7 +36,7 @@ from ..quantities import significant
 from ..track import track_spectrum
 from ..units import DIMENSIONLESS
 
-__all__ = ["INDICES", "LATERAL_VERDICT", "MAX_POSITIONS", "VERDICT_FILES", "Verdict", "vehicle_verdict", "verdict_lines", "verdict_csv",
+__all__ = ["INDICES", "LATERAL_VERDICT", "MAX_POSITIONS", "VERDICT_FILES", "Verdict", "check_search", "vehicle_verdict", "verdict_lines", "verdict_csv",
            "verdict_json", "write_verdict"]
 
 MAX_POSITIONS = 1000
@@ -201,6 +201,50 @@ def _positions(start, end, step):
     return np.round(xs, 9)
 
 
+def check_search(vehicle, position_step_m, passenger_area=None):
+    """The position step and the carbody range a verdict searches, checked (before any work or output).
+
+    Parameters
+    ----------
+    vehicle : Vehicle or VehicleParameters
+    position_step_m : float
+        Spacing of the carbody positions screened [m]: finite, > 0, at most :data:`MAX_POSITIONS` positions.
+    passenger_area : (float, float), optional
+        Carbody range searched [m from the rear end]; default the whole carbody.
+
+    Returns
+    -------
+    (float, (float, float))
+        The step [m] and the range ``(x0, x1)`` [m].
+
+    Raises
+    ------
+    InputError
+        One line naming the value and what is allowed.
+
+    Examples
+    --------
+    >>> from railride import PAPER_VEHICLE
+    >>> check_search(PAPER_VEHICLE, 0.5)
+    (0.5, (0.0, 26.4))
+    """
+    from ..config import check_passenger_area
+    from ..errors import InputError, invalid
+
+    try:
+        step = float(position_step_m)
+    except (TypeError, ValueError):
+        raise invalid("position step", repr(position_step_m), "", "a finite number > 0 [m]") from None
+    if not math.isfinite(step) or step <= 0:
+        raise invalid("position step", position_step_m, "m", "a finite number > 0")
+    length = vehicle.carbody_length
+    x0, x1 = (0.0, length) if passenger_area is None else check_passenger_area(passenger_area, length, InputError)
+    if (x1 - x0) / step > MAX_POSITIONS:
+        raise invalid("position step", step, "m", f">= {(x1 - x0) / MAX_POSITIONS:.4g} m (at most "
+                      f"{MAX_POSITIONS} positions along the {x1 - x0:g} m searched, {x0:g}-{x1:g} m)")
+    return step, (x0, x1)
+
+
 def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", position_step_m=0.25, screen_kmh=5.0,
                     source="", passenger_area=None):
     """The verdict for ``vehicle``: per point and index, max over speed, its speed, its rating; the worst position.
@@ -238,21 +282,9 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     >>> str(row.rating), float(row.speed_kmh_at_max)
     ('good', 80.0)
     """
-    from ..errors import invalid
-
     speeds = np.arange(20.0, 250.0 + 1e-9, 1.0) if speeds_kmh is None else np.asarray(speeds_kmh, dtype=float)
-    from ..config import check_passenger_area
-    from ..errors import InputError
-
-    step = float(position_step_m)
-    if not math.isfinite(step) or step <= 0:
-        raise invalid("position step", position_step_m, "m", "a finite number > 0")
-    length = vehicle.carbody_length
+    step, (x0, x1) = check_search(vehicle, position_step_m, passenger_area)
     search = "carbody" if passenger_area is None else "passenger_area"
-    x0, x1 = (0.0, length) if passenger_area is None else check_passenger_area(passenger_area, length, InputError)
-    if (x1 - x0) / step > MAX_POSITIONS:
-        raise invalid("position step", step, "m", f">= {(x1 - x0) / MAX_POSITIONS:.4g} m (at most "
-                      f"{MAX_POSITIONS} positions along the {x1 - x0:g} m searched, {x0:g}-{x1:g} m)")
     indices = _available()
     spec = track_spectrum(track)
     xs = _positions(x0, x1, step)
