@@ -128,6 +128,24 @@ def test_cli_map_of_a_lateral_index_on_the_default_coach(tmp_path, capsys):
     np.testing.assert_allclose(table["wz_rc_y"].to_numpy(), ref.to_pandas()["wz_rc_y"].to_numpy(), rtol=1e-12)
 
 
+@pytest.mark.parametrize("track", ["low", "fra-6"], ids=["low", "fra-6"])
+def test_a_lateral_map_names_the_lateral_channels_as_wz_does(tmp_path, capsys, track):
+    """``railride map --index wz_rq_y``: stdout and ``--json`` name the lateral channels in the sweep's words
+    (``SpeedSweep.extra["lateral_channels"]``, computed independently by the sweep); a vertical map does not."""
+    import json
+
+    want = speed_sweep(preset("paper-lateral"), [120.0], ["M"], track=track,
+                       indices=["wz_rq_y"]).extra["lateral_channels"]
+    assert want.startswith("alignment ") and ", cross-level " in want
+    args = ["map", "--index", "wz_rq_y", "--speeds", "120", "--step", "5", "--track", track]
+    assert run_main(cli, [*args, "--out", str(tmp_path / "a")]) == 0
+    assert f"lateral plane (floor accelerations, g*phi included; {want})" in capsys.readouterr().out.splitlines()
+    assert run_main(cli, [*args, "--out", str(tmp_path / "b"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["lateral_channels"] == want
+    vertical = comfort_map(preset("paper-lateral"), [120.0], "wz_rq", step_m=5.0)
+    assert "lateral_channels" not in vertical.to_dict() and not any("lateral" in x for x in vertical.summary_lines())
+
+
 @pytest.mark.parametrize("args,needle", [
     (["--index", "foo"], "index"),
     (["--step", "-1"], "step"),

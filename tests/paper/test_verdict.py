@@ -212,6 +212,45 @@ def test_a_lateral_vehicle_gets_the_lateral_verdict_beside_the_vertical_one():
     assert vehicle_verdict(coach, track="fra-4", speeds_kmh=speeds, position_step_m=4.0).indices == vertical.indices
 
 
+def test_the_report_names_the_lateral_channels_as_wz_does(tmp_path, capsys):
+    """stdout, verdict.json and index.html of ``railride report`` name the lateral channels in the sweep's words
+    (``SpeedSweep.extra["lateral_channels"]`` of ``railride wz``), before the lateral rows."""
+    from railride.frequency.sweep import speed_sweep
+    from railride.vehicle_file import preset
+
+    want = speed_sweep(preset("paper-lateral"), [120.0], ["M"], indices=["wz_rq_y"]).extra["lateral_channels"]
+    assert "erri-high" in want
+    out = tmp_path / "rep"
+    assert run_main(cli, ["report", "--out", str(out), "--speeds", "100:200:100", "--position-step", "4"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    head = f"  lateral plane (floor accelerations, g*phi included; {want}):"
+    assert head in lines and lines[lines.index(head) + 1].startswith("  Wz RQ lateral: ")
+    data = json.loads((out / "verdict.json").read_text())
+    assert data["lateral_channels"] == want and "lateral_left_out" not in data
+    assert f"on {want}." in (out / "index.html").read_text(encoding="utf-8")
+
+
+def test_a_track_without_lateral_channels_says_the_lateral_verdict_is_left_out(tmp_path, capsys):
+    """``railride report --track fra-1``: one note on stderr (as ``railride wz --index all``), verdict.json and the
+    page say why; the verdict is the vertical one."""
+    from railride.frequency.lateral import lateral_left_out
+
+    why = lateral_left_out("fra-1")
+    assert why.startswith("track fra-1 has no alignment and cross-level")
+    out = tmp_path / "rep"
+    assert run_main(cli, ["report", "--out", str(out), "--track", "fra-1", "--speeds", "100:200:100",
+                          "--position-step", "4"]) == 0
+    got = capsys.readouterr()
+    assert got.err == f"the lateral verdict is left out: {why}\n"
+    assert "Wz RQ lateral" not in got.out and "lateral plane" not in got.out
+    data = json.loads((out / "verdict.json").read_text())
+    assert data["lateral_left_out"] == why and "lateral_channels" not in data
+    assert not any(q.endswith("_y") or q in ("nmv", "nvd", "a_v") for q in data["indices"])
+    assert f"left out: {why}." in (out / "index.html").read_text(encoding="utf-8")
+    assert run_main(cli, ["wz", "--track", "fra-1", "--index", "all", "--speeds", "100"]) == 0
+    assert capsys.readouterr().err == f"the lateral indices are left out: {why}\n"
+
+
 def test_the_verdict_report_is_the_verdict_and_refuses_a_foreign_file_before_the_work(tmp_path, verdict):
     out = tmp_path / "rep"
     got, files = write_verdict_report(out, PAPER_VEHICLE, "low", SPEEDS, 0.5, "test", command="railride reproduce")

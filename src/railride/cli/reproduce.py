@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ..config import load_config
-from .common import emit
+from .common import emit, note
 from .types import (
     FORMATS,
     config_option,
@@ -46,6 +46,8 @@ def reproduce_cmd(out_dir, formats, config_path, dpi, jobs):
     source = f"--config {config_path}" if config_path else _PAPER_SOURCE
     result = reproduce(out_dir, formats, cfg.vehicle, cfg.track, dpi, source=source, jobs=jobs,
                        passenger_area=cfg.passenger_area)
+    if result.verdict is not None and result.verdict.lateral_left_out:
+        note(f"the lateral verdict is left out: {result.verdict.lateral_left_out}")
     click.echo("\n".join(result.summary_lines()))
 
 
@@ -76,6 +78,8 @@ def report_cmd(config_path, out_dir, speeds, position_step, track, as_json, as_c
     command = f"railride reproduce --config {config_path}" if config_path else "railride reproduce"
     verdict, files = write_verdict_report(out_dir, cfg.vehicle, cfg.track, speeds, position_step, source,
                                           cfg.passenger_area, command)
+    if verdict.lateral_left_out:
+        note(f"the lateral verdict is left out: {verdict.lateral_left_out}")
     if as_json or as_csv:
         emit(verdict.to_pandas(), verdict.to_dict(), as_json, as_csv)
         return

@@ -181,14 +181,12 @@ def vehicle_indices(index, vehicle, track):
         return list(index)
     if vehicle.lateral is None:
         return list(VERTICAL)
-    from ..frequency.lateral import LATERAL_CHANNELS, channel_spectra
+    from ..frequency.lateral import lateral_left_out
     from .common import note
 
-    try:
-        channel_spectra(track, LATERAL_CHANNELS)
-    except ValueError:
-        note(f"the lateral indices are left out: track {getattr(track, 'name', track)} has no alignment and "
-             "cross-level (a library track with them: low, good, erri-low, erri-high, fra-5, fra-6)")
+    why = lateral_left_out(track)
+    if why is not None:
+        note(f"the lateral indices are left out: {why}")
         return list(VERTICAL)
     return list(VERTICAL) + list(LATERAL)
 

@@ -91,7 +91,9 @@ class ComfortMap:
         Track spectrum name and Wz form.
     bending_frequency_hz : float
     extra : dict
-        ``{"solver": ..., "n_frequencies": ...}`` and, for ``nva``, ``"seat"`` (the seat's description).
+        ``{"solver": ..., "n_frequencies": ...}``; for a lateral index (and ``nva``), ``"lateral_channels"`` (the
+        track's lateral channels in words, as ``railride wz`` says them); for ``nva``, ``"seat"`` (the seat's
+        description).
     """
 
     speeds_kmh: np.ndarray
@@ -167,6 +169,8 @@ class ComfortMap:
         out = {"index": self.index, "unit": self.unit, "track": self.track, "method": self.method,
                "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size), "points": self.points,
                "worst": {"speed_kmh": v, "position_m": x, "value": value}}
+        if "lateral_channels" in self.extra:
+            out["lateral_channels"] = self.extra["lateral_channels"]
         if "seat" in self.extra:
             out["seat"] = self.extra["seat"]
         if files is not None:
@@ -180,7 +184,8 @@ class ComfortMap:
         return out
 
     def summary_lines(self, files=(), folder=None):
-        """What ``railride map`` prints: the worst cell (with the files written) and the named points' positions.
+        """What ``railride map`` prints: the worst cell (with the files written), the named points' positions and,
+        for a lateral index, the track's lateral channels.
 
         Parameters
         ----------
@@ -199,6 +204,8 @@ class ComfortMap:
                 f"{self.speeds_kmh.size} speeds, track {self.track}: worst {value:.4g} at x = {x:.4g} m, "
                 f"{v:g} km/h{wrote}",
                 "named points: " + ", ".join(f"{k} x = {p:.4g} m" for k, p in self.points.items())] + \
+            ([f"lateral plane (floor accelerations, g*phi included; {self.extra['lateral_channels']})"]
+             if "lateral_channels" in self.extra else []) + \
             ([f"{self.extra['seat']}, standing on the floor at each position"] if "seat" in self.extra else [])
 
     def to_xarray(self):
@@ -357,7 +364,10 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
         spots = [f"x={float(x)!r}" for x in xs] + [f"x={x!r}" for x in named.values()]
         values, n_freq = lateral_indices(params, eng.speeds_kmh, spots, track, eng.method, (q,), seat=seat)
         values = values[q]
-        extra = {"solver": "lateral", "n_frequencies": n_freq, **({"seat": seat.describe()} if q in SEATED else {})}
+        from .lateral import lateral_channels_text
+
+        extra = {"solver": "lateral", "n_frequencies": n_freq, "lateral_channels": lateral_channels_text(track),
+                 **({"seat": seat.describe()} if q in SEATED else {})}
         return ComfortMap(eng.speeds_kmh.copy(), xs, values[:, :xs.size], q, comfort_index(q).unit, named,
                           {k: values[:, xs.size + i] for i, k in enumerate(named)}, eng.track.name, eng.method,
                           params.bending_frequency, extra)

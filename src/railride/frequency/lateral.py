@@ -69,6 +69,8 @@ __all__ = [
     "FloorRows",
     "floor_rows",
     "channel_spectra",
+    "lateral_channels_text",
+    "lateral_left_out",
     "floor_acceleration_frf",
     "floor_acceleration_psd",
     "FloorSweep",
@@ -403,6 +405,68 @@ def _library_name(spectrum):
     except ValueError:
         return None
     return name if entry is spectrum or entry == spectrum else None
+
+
+LATERAL_LIBRARY_TRACKS = "low, good, erri-low, erri-high, fra-5, fra-6"
+"""Library tracks with alignment and cross-level, named when a track has none (:func:`lateral_left_out`)."""
+
+
+def lateral_channels_text(track):
+    """The lateral channels a track gives the lateral plane, in words (``railride wz``'s wording).
+
+    Parameters
+    ----------
+    track : str, spectrum or mapping
+        As for :func:`channel_spectra`.
+
+    Returns
+    -------
+    str
+        ``"alignment erri-high (one-sided reading), cross-level erri-high (one-sided reading)"``: per channel its
+        spectrum's name (``given`` without one) and reading.
+
+    Raises
+    ------
+    InputError
+        The track has no lateral channel (:func:`channel_spectra`).
+
+    Examples
+    --------
+    >>> lateral_channels_text("low")
+    'alignment erri-high (one-sided reading), cross-level erri-high (one-sided reading)'
+    """
+    autos = channel_spectra(track, LATERAL_CHANNELS)[0]
+    return ", ".join(f"{c} {getattr(autos[c], 'name', 'given')}"
+                     + (f" ({autos[c].reading} reading)" if getattr(autos[c], "reading", None) else "")
+                     for c in autos)
+
+
+def lateral_left_out(track):
+    """Why the lateral indices are left out on ``track``, or None when it has the lateral channels.
+
+    Parameters
+    ----------
+    track : str, spectrum or mapping
+        As for :func:`channel_spectra`.
+
+    Returns
+    -------
+    str or None
+        ``"track fra-1 has no alignment and cross-level (a library track with them: ...)"``.
+
+    Examples
+    --------
+    >>> lateral_left_out("fra-1")
+    'track fra-1 has no alignment and cross-level (a library track with them: low, good, erri-low, erri-high, fra-5, fra-6)'
+    >>> lateral_left_out("low") is None
+    True
+    """
+    try:
+        channel_spectra(track, LATERAL_CHANNELS)
+    except ValueError:
+        return (f"track {getattr(track, 'name', track)} has no alignment and cross-level (a library track with "
+                f"them: {LATERAL_LIBRARY_TRACKS})")
+    return None
 
 
 def channel_spectra(track, channels):

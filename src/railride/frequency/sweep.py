@@ -734,13 +734,9 @@ class SweepEngine:
         if self.seat is not None and any(q in SEATED for q in self.quantities):
             extra["seat"] = self.seat.describe()
         if self._lat:
-            from .lateral import LATERAL_CHANNELS, channel_spectra
+            from .lateral import lateral_channels_text
 
-            autos = channel_spectra(self._track_input, LATERAL_CHANNELS)[0]
-            extra["lateral_channels"] = ", ".join(
-                f"{c} {getattr(autos[c], 'name', 'given')}" + (f" ({autos[c].reading} reading)"
-                                                               if getattr(autos[c], "reading", None) else "")
-                for c in autos)
+            extra["lateral_channels"] = lateral_channels_text(self._track_input)
         return SpeedSweep(self.speeds_kmh.copy(), labels, get.get("wz_rq", nan), get.get("wz_rc", nan),
                           get.get("rms", nan), self.method, self.track.name, params.bending_frequency,
                           extra, {q: get[q] for q in self._std + self._lat})

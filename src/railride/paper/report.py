@@ -228,13 +228,17 @@ def verdict_html(verdict, files=("verdict.csv", "verdict.json", "verdict_positio
         lines.append(f"<tr><th>{_esc(INDICES[q].label)}{unit}{scale}</th>{''.join(cells)}</tr>")
     step = np.diff(verdict.positions_m[:2])[0] if verdict.positions_m.size > 1 else 0.0
     links = ", ".join(f'<a href="{_esc(n)}">{_esc(n)}</a>' for n in files)
+    lateral = (f'<p class="meta">Lateral indices: the lateral plane (floor accelerations, g*phi included) on '
+               f"{_esc(verdict.lateral_channels)}.</p>" if verdict.lateral_channels else "") + (
+        f'<p class="meta">The lateral verdict is left out: {_esc(verdict.lateral_left_out)}.</p>'
+        if verdict.lateral_left_out else "")
     return (f'<section id="verdict" data-kind="verdict"><h2>Verdict for this vehicle</h2>'
             f'<p class="meta">Maximum over {v[0]:g}–{v[-1]:g} km/h ({v.size} speeds; track {_esc(verdict.track)}; '
             f"Wz {_esc(verdict.method)} form, as <code>railride wz</code>), the speed where it occurs and "
             f"its rating, at M, B1, B2 and at the worst of {verdict.positions_m.size} carbody positions "
             f"{step:g} m apart over {_esc(verdict.search_text)}"
             f" (screened every {np.diff(verdict.screen_speeds_kmh[:2])[0] if verdict.screen_speeds_kmh.size > 1 else 0:g} km/h, "
-            f"then on the full speed grid).</p>"
+            f"then on the full speed grid).</p>{lateral}"
             f'<table class="data verdict">{head}{"".join(lines)}</table>'
             + (f'<p class="meta">* at the highest speed computed, {v[-1]:g} km/h: the maximum may lie above it.</p>'
                if top else "")

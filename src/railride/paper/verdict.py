@@ -64,17 +64,17 @@ def _available():
 
 
 def _lateral_available(vehicle, track):
-    """The lateral verdict's indices, or none: no lateral set, or a track without lateral channels."""
-    from ..frequency.lateral import LATERAL_CHANNELS, channel_spectra
+    """``(indices, channels, left_out)``: the lateral verdict's indices and the track's lateral channels in words,
+    or no index and why (no lateral set: ``""``; a track without lateral channels: the reason)."""
+    from ..frequency.lateral import lateral_channels_text, lateral_left_out
     from ..model.vehicle import as_vehicle
 
     if as_vehicle(vehicle).lateral is None:
-        return ()
-    try:
-        channel_spectra(track, LATERAL_CHANNELS)
-    except ValueError:
-        return ()
-    return LATERAL_VERDICT
+        return (), "", ""
+    why = lateral_left_out(track)
+    if why is not None:
+        return (), "", why
+    return LATERAL_VERDICT, lateral_channels_text(track), ""
 
 
 @dataclass(frozen=True)
@@ -107,6 +107,13 @@ class Verdict:
         The carbody range searched for the worst position [m from the rear end].
     search_range : {"passenger_area", "carbody"}
         Where that range comes from: ``[vehicle] passenger_area``, or the whole carbody (the default).
+    lateral_channels : str
+        The track's lateral channels the lateral verdict is computed on, in words (``railride wz``'s wording:
+        ``"alignment erri-high (one-sided reading), cross-level erri-high (one-sided reading)"``); empty
+        without a lateral verdict.
+    lateral_left_out : str
+        Why a vehicle with a lateral set has no lateral verdict (the track has no alignment and cross-level);
+        empty otherwise.
     """
 
     source: str
@@ -120,6 +127,8 @@ class Verdict:
     screen_speeds_kmh: np.ndarray
     search_range_m: tuple = (0.0, math.inf)
     search_range: str = "carbody"
+    lateral_channels: str = ""
+    lateral_left_out: str = ""
 
     @property
     def search_text(self):
@@ -173,7 +182,9 @@ class Verdict:
 
     def to_dict(self):
         """JSON-able summary (``verdict.json``)."""
-        return {"source": self.source, "track": self.track, "method": self.method,
+        lateral = ({"lateral_channels": self.lateral_channels} if self.lateral_channels else {}) | (
+            {"lateral_left_out": self.lateral_left_out} if self.lateral_left_out else {})
+        return {"source": self.source, "track": self.track, **lateral, "method": self.method,
                 "speeds_kmh": {"min": float(self.speeds_kmh[0]), "max": float(self.speeds_kmh[-1]),
                                "n": int(self.speeds_kmh.size)},
                 "indices": {q: {"label": INDICES[q].label, "unit": INDICES[q].unit, "scale": INDICES[q].scale}
@@ -293,7 +304,7 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     screen = speeds[::stride]
     if screen[-1] != speeds[-1]:
         screen = np.append(screen, speeds[-1])
-    lateral = _lateral_available(vehicle, track)
+    lateral, channels, left_out = _lateral_available(vehicle, track)
     scan = SweepEngine(screen, [f"x={x:.9g}" for x in xs], spec, method, indices).evaluate(vehicle)[0]
     if lateral:                                 # the lateral plane takes every channel of the track given
         scan = np.concatenate([scan, SweepEngine(screen, [f"x={x:.9g}" for x in xs], track, method,
@@ -331,11 +342,12 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
         x = float(xs[worst[k]])
         rows.append(row(f"worst x={x:g}", x, k, q))
     return Verdict(source, spec.name, method, speeds, tuple(indices) + lateral, tuple(rows), xs, position_max,
-                   screen, (x0, x1), search)
+                   screen, (x0, x1), search, channels, left_out)
 
 
 def verdict_lines(verdict):
-    """A few lines for the terminal: per index the maxima at M, B1, B2 and the worst position.
+    """A few lines for the terminal: per index the maxima at M, B1, B2 and the worst position; before the
+    lateral indices, the track's lateral channels (``Verdict.lateral_channels``).
 
     Each maximum is printed to three significant figures (:func:`railride.quantities.significant`:
     ``2.50``, ``0.160``); the JSON and CSV keep every digit.
@@ -354,6 +366,8 @@ def verdict_lines(verdict):
            f"worst position searched over {verdict.search_text}"]
     top = False
     for q in verdict.indices:
+        if q == LATERAL_VERDICT[0] and verdict.lateral_channels:
+            out.append(f"  lateral plane (floor accelerations, g*phi included; {verdict.lateral_channels}):")
         parts = []
         for r in verdict.rows:
             if r["index"] != q:
