@@ -46,6 +46,9 @@ __all__ = [
     "G_STANDARD",
     "UNITS",
     "PLAUSIBLE_PEAK_M_S2",
+    "QUIET_RMS_M_S2",
+    "QUIET_PEAK_M_S2",
+    "unit_notes",
     "TIME_TOLERANCE",
     "Record",
     "read_record",
@@ -66,6 +69,13 @@ PLAUSIBLE_PEAK_M_S2 = 1000.0
 floor accelerations stay below about 10 m/s²; values far above are another
 unit (mm/s², raw counts) or another place (an axle box), and are refused with a
 unit hint unless ``units="m/s2"`` is given."""
+
+QUIET_RMS_M_S2 = 0.001
+"""Below this r.m.s. [m/s²] (mean removed), with a peak below :data:`QUIET_PEAK_M_S2`, a column read as m/s²
+looks like g (:func:`unit_notes`): no running carbody floor is this still."""
+
+QUIET_PEAK_M_S2 = 0.01
+"""Peak [m/s²] (mean removed) below which a column of r.m.s. below :data:`QUIET_RMS_M_S2` looks like g."""
 
 _TIME_NAMES = ("t", "time", "time_s", "t_s", "timestamp")
 _DIRECTION_PREFIX = {"ax": "x", "ay": "y", "az": "z"}
@@ -130,6 +140,45 @@ def _check_units(name, x, units):
         raise InputError(f"column {name}: mean {mean:.4g} with spread {dyn:.3g} looks like g (1 g of gravity), not "
                          f"m/s^2: pass --units g to convert, or --units m/s2 to keep the values")
     return x
+
+
+def unit_notes(record, units="auto"):
+    """Notes on columns whose level is implausible for a carbody floor (a hint to check the units, not a refusal).
+
+    A column whose r.m.s. (mean removed) is above 1 g (:data:`G_STANDARD`) is no carbody floor's vibration
+    (mm/s² read as m/s²?); one read as m/s² (``units`` ``"auto"`` or ``"m/s2"``) with an r.m.s. below
+    :data:`QUIET_RMS_M_S2` and a peak below :data:`QUIET_PEAK_M_S2` looks like g.
+
+    Parameters
+    ----------
+    record : Record
+        The record, in m/s² (:func:`read_record`).
+    units : {"auto", "m/s2", "g"}
+        How the record was read (a column read in g is not said to look like g).
+
+    Returns
+    -------
+    list of str
+        One line per implausible column, each naming it, its level and ``--units``.
+
+    Examples
+    --------
+    >>> rec = record_from_arrays({"az": 300 * np.sin(np.arange(1000) / 7)}, 500.0)
+    >>> unit_notes(rec)[0][:60]
+    'column az: r.m.s. 212 m/s^2 is above 1 g (9.81 m/s^2), impla'
+    """
+    out = []
+    for name, x in record.channels.items():
+        dev = np.asarray(x, dtype=float) - float(np.mean(x))
+        rms, peak = float(np.sqrt(np.mean(dev ** 2))), float(np.max(np.abs(dev)))
+        if rms > G_STANDARD:
+            out.append(f"column {name}: r.m.s. {rms:.3g} m/s^2 is above 1 g ({G_STANDARD:.3g} m/s^2), implausible "
+                       f"for a carbody floor: check --units (mm/s^2 read as m/s^2? divide by 1000)")
+        elif units != "g" and rms < QUIET_RMS_M_S2 and peak < QUIET_PEAK_M_S2:
+            out.append(f"column {name}: r.m.s. {rms:.3g} m/s^2 with a peak of {peak:.3g} m/s^2 (below "
+                       f"{QUIET_RMS_M_S2:g} and {QUIET_PEAK_M_S2:g} m/s^2) looks like g: check --units "
+                       f"(--units g converts)")
+    return out
 
 
 def record_from_arrays(channels, fs_hz, directions=None, units="m/s2", source="arrays"):

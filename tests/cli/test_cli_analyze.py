@@ -12,6 +12,7 @@ import pytest
 from railride.cli import cli
 from railride.cli.common import run_main
 from railride.comfort import en12299_2009 as en
+from railride.comfort import iso2631_1997 as iso
 from railride.comfort.sperling import sperling_rq
 
 FS = 200.0
@@ -231,3 +232,33 @@ def test_text_names_each_wz_form_with_its_factor_and_rating(capsys, three_axis):
     assert header[2:8] == ["wz_rq_fft", "wz_rc_fft", "wz_rq_psd", "wz_rc_psd", "wz_rq_paper", "wz_rc_paper"]
     line = next(t for t in out.splitlines() if t.strip().startswith("az: RQ") and "paper form here" in t)
     assert "(x" in line
+
+
+@pytest.mark.parametrize("scale, units, said", [
+    (1.0, "auto", None),                               # a plausible floor: r.m.s. 0.07-0.21 m/s^2
+    (1000.0, "auto", "is above 1 g (9.81 m/s^2)"),     # mm/s^2 read as m/s^2
+    (1000.0, "m/s2", "is above 1 g (9.81 m/s^2)"),     # the same, units given: still said, not refused
+    (0.004 / 9.80665, "auto", "looks like g"),         # a quiet record in g (r.m.s. 0.0003-0.0009 "m/s^2")
+    (0.004 / 9.80665, "g", None),                      # the same read in g: converted, plausible
+], ids=["plausible", "mm-as-m", "mm-units-given", "g-as-m", "g-read-as-g"])
+def test_implausible_levels_give_a_note_to_check_the_units(capsys, tmp_path, scale, units, said):
+    """A carbody floor column above 1 g r.m.s., or below 0.001 m/s^2 r.m.s. with a peak below 0.01 m/s^2 read as
+    m/s^2, gives one note per column on stderr naming it and --units; the analysis is the same (status 0)."""
+    frame = _sines()
+    frame["az"] -= 9.81
+    for c in ("ax", "ay", "az"):
+        frame[c] *= scale
+    path = tmp_path / "rec.csv"
+    frame.to_csv(path, index=False)
+    code, out, err = run(capsys, "analyze", path, "--column", "ax,ay,az", "--units", units, "--json")
+    assert code == 0, err
+    a_w = json.loads(out)["channels"][2]["iso2631_1"]["a_w_m_s2"]
+    notes = [line for line in err.splitlines() if "check --units" in line]
+    if said is None:
+        assert notes == []
+    else:
+        assert [line.split(":")[0] for line in notes] == ["column ax", "column ay", "column az"]
+        assert all(said in line for line in notes)
+    w = float(iso.WEIGHTINGS["Wk"].magnitude(4.0))                                    # the az sine: 0.3 at 4 Hz
+    want = 0.3 * scale * (9.80665 if units == "g" else 1.0) * w / math.sqrt(2)
+    assert a_w == pytest.approx(want, rel=2e-3)

@@ -143,11 +143,13 @@ def analyze_cmd(file, fs, time_column, columns, directions, units, sep, decimal,
     Three axes give N_MV: --column ax,ay,az --direction x,y,z (directions default from the names).
     """
     from ..io.outputs import check_output, write_figure
-    from ..records import analyze_record, read_record
+    from ..records import analyze_record, read_record, unit_notes
 
     target = None if plot_path is None else check_output(plot_path, "--plot", _PNG)[0]
     record = read_record(file, columns, directions, time_column, fs, units, sep, decimal, comment)
     result = analyze_record(record, segment, zone, realisation)
+    for line in unit_notes(record, units):
+        note(line)
     if record.reading:
         click.echo(f"railride: read {os.path.basename(file)}: {record.reading}", err=True)
     if target is not None:
