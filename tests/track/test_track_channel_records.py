@@ -38,6 +38,7 @@ from railride.track import (
     read_track,
     read_track_record,
 )
+from railride.track.spectra import spectrum_names
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples" / "track"
@@ -293,13 +294,42 @@ def test_the_tables_dict_and_psd_table_of_a_track_analysis(tmp_path, fra6):
     assert a.summary_lines()[-1].startswith("  gauge: fra-5 one-sided, fra-6 one-sided")
 
 
+def test_each_level_has_one_colour_in_every_panel_and_the_leakage_floor_sets_no_limit(fra6):
+    """The same library level is drawn in the same colour in each channel's panel, a different one from every
+    other level; the y axis spans the estimate and the levels, not the last bins' leakage (their PSD falls to
+    ~1e-16 m2/(rad/m) on a record sampled every 0.25 m)."""
+    from railride.track.plots import LEVEL_MARGIN, PLAUSIBLE_RANGE
+
+    a = analyze_profile(fra6, segment_length=500.0)
+    fig = a.plot()
+    colour = {}
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            if line.get_linestyle() == "--":
+                colour.setdefault(line.get_label(), set()).add(line.get_color())
+    assert all(len(c) == 1 for c in colour.values()) and len(colour) > 2
+    assert len({next(iter(c)) for c in colour.values()}) == len(colour)            # one colour per level
+    for ax, (channel, an) in zip(fig.axes, a.channels.items()):
+        bottom, top = ax.get_ylim()
+        phis = [np.asarray(s.spatial_psd(an.wavenumber)) for _, s in an.level_spectra()]
+        lowest = min(float(p[p > 0].min()) for p in phis)
+        floor = max(np.median(an.psd) / PLAUSIBLE_RANGE, lowest * LEVEL_MARGIN)
+        kept = an.lower[an.lower >= floor]
+        assert bottom == pytest.approx(min(kept.min(), lowest) / 2, rel=1e-12), channel
+        assert bottom > an.psd.min() and top >= an.upper.max()
+
+
 def test_the_plot_has_a_panel_per_channel_with_its_levels(fra6):
     a = analyze_profile(fra6, segment_length=500.0)
     fig = a.plot()
     axes = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in axes] == list(CHANNELS)
-    labels = [t.get_text() for t in axes[3].get_legend().get_texts()]
-    assert labels[:4] == ["95% interval (80 dof)", "synthetic fra-6 gauge (Welch)", "fra-5", "fra-6"]
+    assert [ax.get_ylabel().split(" PSD")[0] for ax in axes] == list(CHANNELS)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]           # one legend, below the panels
+    assert labels[:2] == ["95% interval (80 dof)", "the record (Welch)"]
+    drawn = {name for ch in CHANNELS for name, _ in a.channels[ch].level_spectra()}
+    assert labels[2:2 + len(drawn)] == [n for n in spectrum_names() if n in drawn]
+    assert all(ax.get_legend() is None for ax in axes)
     three = synthesize_track("erri-low", 4000.0, 0.25, seed=2)
     b = analyze_profile(three)
     fig = b.plot()

@@ -28,6 +28,21 @@ def test_the_drawn_curve_is_the_spectrum_in_the_chosen_unit():
     assert line.get_label() == "erri-low"
 
 
+@pytest.mark.parametrize("channels, ylabel, labels", [
+    (["alignment"] * 2, "alignment PSD [m2/(rad/m)], railride", ["erri-high", "fra-5"]),
+    (["level"] * 2, "level PSD [m2/(rad/m)], railride", ["erri-high", "fra-5"]),
+    (["level", "cross-level"], "PSD [m2/(rad/m)], railride", ["erri-high (level)", "fra-5 (cross-level)"]),
+], ids=["alignment", "level", "mixed"])
+def test_the_plot_names_the_channel_of_its_spectra(channels, ylabel, labels):
+    """``railride track show ... --channel alignment --plot``: the y label names the channel drawn (each curve's
+    label, when the channels differ); the curves are those of the channel's spectra."""
+    specs = [track_spectrum(n, channel=c) for n, c in zip(["erri-high", "fra-5"], channels)]
+    ax = track_spectra_plot(specs)
+    assert ax.get_ylabel() == ylabel and [ln.get_label() for ln in ax.get_lines()] == labels
+    line = ax.get_lines()[0]
+    np.testing.assert_allclose(line.get_ydata(), specs[0].spatial_psd(2 * np.pi / line.get_xdata()), rtol=1e-15)
+
+
 def test_a_table_integrates_its_interpolation_exactly_through_the_spectrum_method():
     """Spectrum.band_variance of a table is the exact integral of its log-log interpolation."""
     w = np.geomspace(0.01, 10.0, 40)
