@@ -279,3 +279,26 @@ def test_the_printed_maxima_have_three_significant_figures_and_the_json_every_di
     labels = [t.get_text() for t in verdict.plot().get_legend().get_texts() if t.get_text().startswith("worst")]
     assert labels == [f"worst {q[3:5].upper()}: {significant(verdict.worst(q)['max'])} at x = "
                       f"{verdict.worst(q)['x_m']:.4g} m" for q in verdict.indices if q in ("wz_rq", "wz_rc")]
+
+
+def test_the_lateral_wz_lines_differ_from_the_vertical_ones_and_say_lateral():
+    """verdict_positions.png of a lateral verdict: each lateral Wz curve is labelled "lateral" and differs from
+    every vertical one in colour (RQ also in its dashes); the curves are the verdict's maxima along the carbody."""
+    from matplotlib.colors import to_hex
+
+    from railride.vehicle_file import preset
+
+    v = vehicle_verdict(preset("paper-lateral"), speeds_kmh=[120.0, 200.0], position_step_m=4.0)
+    ax = v.plot()
+    curves = {ln.get_label(): ln for ln in ax.get_lines() if ln.get_label().startswith("max ")}
+    vertical = [ln for k, ln in curves.items() if "lateral" not in k]
+    lateral = [ln for k, ln in curves.items() if "lateral" in k]
+    assert len(vertical) == 2 and [ln.get_label() for ln in lateral] == [
+        "max $W_z$ RQ lateral over speed", "max $W_z$ RC lateral over speed"]
+    assert lateral[0].get_linestyle() == "-." and {ln.get_linestyle() for ln in vertical} == {"-", "--"}
+    for ln in lateral:
+        for other in vertical:
+            assert to_hex(ln.get_color()) != to_hex(other.get_color())
+        q = "wz_rq_y" if " RQ " in ln.get_label() else "wz_rc_y"
+        np.testing.assert_array_equal(ln.get_ydata(), v.position_max[:, v.indices.index(q)])
+    assert len({to_hex(ln.get_color()) for ln in curves.values()}) == 4

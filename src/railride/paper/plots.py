@@ -9,14 +9,21 @@ from __future__ import annotations
 from ..plotting import POINT_COLOURS, WEIGHTING_STYLES, axes_or_new, journal_style, plain_text, stack_labels
 from ..quantities import significant
 
-__all__ = ["verdict_plot"]
+__all__ = ["LATERAL_STYLES", "verdict_plot"]
+
+LATERAL_STYLES = {"wz_rq_y": {"color": "#2e8b57", "linestyle": "-."},
+                  "wz_rc_y": {"color": "#d68910", "linestyle": (0, (5, 1.5, 1, 1.5, 1, 1.5))}}
+"""Line style of the lateral verdict's Wz: colours and dashes of their own, unlike the vertical Wz's blue and red
+(:data:`railride.plotting.WEIGHTING_STYLES`)."""
 
 
 def verdict_plot(verdict, ax=None):
     """Maximum over speed of Wz RQ and RC along the carbody, M, B1, B2 and the worst position marked.
 
     The named points' labels that would overlap go to further rows (``stack_labels``); the
-    worst position of each index is a dot named in the legend with its value and position.
+    worst position of each index is a dot named in the legend with its value and position. The lateral
+    verdict's Wz (a vehicle with a lateral set) is drawn in colours and dashes of its own
+    (:data:`LATERAL_STYLES`), labelled "lateral".
 
     Parameters
     ----------
@@ -41,11 +48,12 @@ def verdict_plot(verdict, ax=None):
         ax = axes_or_new(ax, (5.0, 3.6) if any(q.endswith("_y") for q in wz) else (5.0, 2.8))
         for q in wz:
             k = verdict.indices.index(q)
-            lateral = q.endswith("_y")                       # the lateral verdict's Wz: thin lines, own colours
-            style = WEIGHTING_STYLES.get(q[3:], {})
+            lateral = q.endswith("_y")                       # the lateral verdict's Wz: own colours and dashes
+            style = LATERAL_STYLES[q] if lateral else {"color": WEIGHTING_STYLES.get(q[3:], {}).get("color"),
+                                                       "linestyle": "-" if q == "wz_rq" else "--"}
             name = q[3:5].upper() + (" lateral" if lateral else "")
-            (line,) = ax.plot(verdict.positions_m, verdict.position_max[:, k], color=style.get("color"),
-                              linestyle="-" if q.startswith("wz_rq") else "--", lw=0.8 if lateral else None,
+            (line,) = ax.plot(verdict.positions_m, verdict.position_max[:, k], color=style["color"],
+                              linestyle=style["linestyle"], lw=1.0 if lateral else None,
                               label=f"max $W_z$ {name} over speed")
             w = verdict.worst(q)
             ax.plot([w["x_m"]], [w["max"]], "o", color=line.get_color(), ms=4, clip_on=False, zorder=3,

@@ -271,7 +271,8 @@ def verdict_page(verdict, source, files=("verdict.csv", "verdict.json", "verdict
             f"and findings for this vehicle: <code>{_esc(command)}</code>.</p>")
     named = [r["point"] for r in verdict.rows if r["index"] == verdict.indices[0] and not r["point"].startswith("worst")]
     seats = " and the seats" if any(p.lower().startswith("seat:") for p in named) else ""
-    lateral = ", vertical (thick) and lateral (thin)" if "wz_rq_y" in verdict.indices else ""
+    lateral = ("; the lateral Wz RQ (green, dash-dotted) and RC (orange, dash-dot-dotted)"
+               if "wz_rq_y" in verdict.indices else "")
     figure = (f'<figure><img src="{_esc(image)}" alt="max Wz over speed along the carbody" width="650">'
               f"<figcaption>Maximum of Wz RQ (solid) and RC (dashed) over the speeds at each screened carbody "
               f"position{lateral}; dots: the worst positions; dotted lines: M, B1, B2{seats}.</figcaption></figure>"
