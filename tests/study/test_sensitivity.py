@@ -76,6 +76,21 @@ def test_oat_lines_on_a_grid_equal_direct_engine_runs(grid_results):
     assert df["rank"].tolist() == [1, 2] and df["effect"].is_monotonic_decreasing
 
 
+@pytest.mark.parametrize("quantity, point, label", [
+    ("wz_rq", "B2", "max Wz RQ over speed at B2 [-]"),
+    ("rms", None, "max RMS acceleration over speed at the worst point [m/s$^2$]"),
+], ids=["wz_rq-B2", "rms-worst"])
+def test_the_oat_figure_names_its_target_with_the_registry_label_and_unit(grid_results, quantity, point, label):
+    """oat.png's y axis: the index registry's label and unit (comfort_index(key).label / .unit), not the raw key."""
+    from railride.comfort.indices import comfort_index
+    from railride.units import unit_text
+
+    q = comfort_index(quantity)
+    assert label == f"max {q.label} over speed at {point or 'the worst point'} [{unit_text(q.unit, 'tex')}]"
+    oat = oat_effects(grid_results, quantity, point)
+    assert oat.plot().get_ylabel() == label and quantity not in label
+
+
 def test_target_is_the_max_over_speed_and_points(grid_results):
     ds = grid_results
     worst = target(ds, "wz_rc")

@@ -77,7 +77,7 @@ def oat_plot(oat, ax=None):
         span = x.max() - x.min()
         ax.plot((x - x.min()) / span if span > 0 else np.zeros_like(x), y, marker="o", ms=3, label=name)
     ax.set_xlabel("parameter, normalised to its range [-]")
-    ax.set_ylabel(oat.target_name)
+    ax.set_ylabel(oat.target_axis or oat.target_name)
     ax.set_title(f"one at a time ({oat.source})")
     ax.legend(fontsize="small")
     ax.grid(alpha=0.3)

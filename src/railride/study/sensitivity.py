@@ -27,6 +27,7 @@ from .design import base_value, parameter_set
 __all__ = [
     "target",
     "OATResult",
+    "target_axis_label",
     "oat_effects",
     "oat_from_engine",
     "SobolResult",
@@ -96,6 +97,8 @@ class OATResult:
     target_name : str
     source : str
         ``"grid"``, ``"oat"`` or ``"engine"`` (computed between the bounds).
+    target_axis : str
+        The target as a plot axis names it, with its unit (:func:`target_axis_label`); empty: ``target_name``.
     """
 
     names: tuple
@@ -104,6 +107,7 @@ class OATResult:
     reference: dict
     target_name: str
     source: str
+    target_axis: str = ""
 
     def to_pandas(self):
         """One row per parameter, largest effect first."""
@@ -125,6 +129,41 @@ class OATResult:
         from .plots import oat_plot
 
         return oat_plot(self, ax=ax)
+
+
+def target_axis_label(quantity, point=None):
+    """The target as a plot axis names it: the index registry's label and unit (the stability outputs' for a
+    stability study).
+
+    Parameters
+    ----------
+    quantity : str
+        A study output (:data:`railride.comfort.indices.INDICES` or a stability output).
+    point : str, optional
+        The point (None: the worst point).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> target_axis_label("wz_rq_y"), target_axis_label("a_w", "B1")
+    ('max Wz RQ lateral over speed at the worst point [-]', 'max a_w (ISO 2631-1 Wk) over speed at B1 [m/s$^2$]')
+    >>> target_axis_label("critical_speed_kmh")
+    "linear critical speed V_cr over the study's speeds [km/h]"
+    """
+    from ..comfort.indices import INDICES, comfort_index
+    from ..stability.outputs import STABILITY_OUTPUTS
+    from ..units import unit_text
+
+    if quantity in STABILITY_OUTPUTS:
+        out = STABILITY_OUTPUTS[quantity]
+        return f"{out.label} over the study's speeds [{unit_text(out.unit, 'tex')}]"
+    if quantity not in INDICES:
+        return target_label(quantity, point)
+    q = comfort_index(quantity)
+    return f"max {q.label} over speed at {point or 'the worst point'} [{unit_text(q.unit, 'tex')}]"
 
 
 def target_label(quantity, point=None):
@@ -191,7 +230,7 @@ def oat_effects(ds, quantity="wz_rq", point=None) -> OATResult:
             rows = np.concatenate([base_rows, np.flatnonzero(block == i)])
             order = np.argsort(cols[n][rows], kind="stable")
             lines[n] = (cols[n][rows][order], y[rows][order])
-        return OATResult(names, units, lines, ref, label, "oat")
+        return OATResult(names, units, lines, ref, label, "oat", target_axis_label(quantity, point))
     if design != "grid":
         raise InputError(f"design = {design!r} has no one-at-a-time lines: use oat_from_engine")
     _, ref = _grid_levels(ds, names, {n: base_value(study.base, n) for n in names})
@@ -202,7 +241,7 @@ def oat_effects(ds, quantity="wz_rq", point=None) -> OATResult:
                 mask &= cols[m] == ref[m]
         order = np.argsort(cols[n][mask], kind="stable")
         lines[n] = (cols[n][mask][order], y[mask][order])
-    return OATResult(names, units, lines, ref, label, "grid")
+    return OATResult(names, units, lines, ref, label, "grid", target_axis_label(quantity, point))
 
 
 def oat_from_engine(study, quantity="wz_rq", point=None, levels=9) -> OATResult:
@@ -247,7 +286,8 @@ def oat_from_engine(study, quantity="wz_rq", point=None, levels=9) -> OATResult:
             ys.append(v.max() if point is None else v[study.points.index(point)])
         lines[p.name] = (xs, np.array(ys))
     label = target_label(quantity, point)
-    return OATResult(study.names, tuple(p.unit for p in study.parameters), lines, ref, label, "engine")
+    return OATResult(study.names, tuple(p.unit for p in study.parameters), lines, ref, label, "engine",
+                     target_axis_label(quantity, point))
 
 
 @dataclass(frozen=True)
