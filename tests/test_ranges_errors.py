@@ -87,3 +87,49 @@ def test_one_line_names_each_kind_of_user_error_and_short_line_cuts_every_word()
     assert line.startswith("first /very/long/") and line.endswith("file_name.csv last") and "\n" not in line
     assert f"({len(word)} chars)" in line and all(len(w) <= 80 + 20 for w in line.split())
     assert len(short_line("word " * 1000)) <= 2000 + 20
+
+
+@pytest.mark.parametrize("value, unit, allowed, message", [
+    (2.5, "m", "> 0", "x = 2.5 m is invalid: allowed is > 0"),
+    ("x = 33.2", "m", "within 0 ... 26.4 m", "x = x = 33.2 m is invalid: allowed is within 0 ... 26.4 m"),
+    ("[20, 30]", "m", "[x0, x1] with 0 <= x0 < x1", "x = [20, 30] m is invalid: allowed is [x0, x1] with 0 <= x0 < x1"),
+    ("'2081 mm'", "m", "a number (not text in quotes)",
+     "x = '2081 mm' is invalid: allowed is a number [m] (not text in quotes)"),
+    ("'5 Hz'", "Hz", "> 0 and at most 10000", "x = '5 Hz' is invalid: allowed is a number [Hz] > 0 and at most 10000"),
+    (True, "kg", "a number (not true/false)", "x = True is invalid: allowed is a number [kg] (not true/false)"),
+    ("shape (1,)", "m", "the shape of z_left", "x = shape (1,) is invalid: allowed is the shape of z_left"),
+    ("'fast'", "1", "a number", "x = 'fast' is invalid: allowed is a number"),
+], ids=["number", "described-number", "list-of-numbers", "quoted", "quoted-range", "bool", "shape", "dimensionless"])
+def test_a_unit_follows_a_number_and_goes_with_the_range_after_text(value, unit, allowed, message):
+    assert str(invalid("x", value, unit, allowed)) == message
+
+
+@pytest.mark.parametrize("kind, needle", [
+    ("config", "[lateral.carbody] cg_height = '2081 mm' is invalid: allowed is a number [m] (not text in quotes)"),
+    ("seat", "seat.pan_z.natural_frequency_hz = '5 Hz' is invalid: allowed is a number [Hz] > 0 and at most 10000"),
+], ids=["config-cg-height", "seat-frequency"])
+def test_a_value_with_its_unit_in_quotes_is_refused_with_the_unit_in_the_allowed_range(tmp_path, capsys, kind,
+                                                                                        needle):
+    """A user writing the unit into a file's value (``cg_height = "2081 mm"``) reads one line with the unit
+    where the number is asked for, not glued to the text."""
+    from pathlib import Path
+
+    from railride.cli import cli
+    from railride.cli.common import run_main
+    from railride.config import config_to_toml, default_config
+
+    root = Path(__file__).resolve().parents[1]
+    if kind == "config":
+        text = config_to_toml(default_config())                          # the default coach: a lateral set
+        assert "\ncg_height = 2.081" in text
+        path = tmp_path / "c.toml"
+        path.write_text(text.replace("\ncg_height = 2.081", '\ncg_height = "2081 mm"', 1))
+        args = ["wz", "--config", str(path), "--speeds", "100"]
+    else:
+        text = (root / "examples" / "seat.toml").read_text()
+        path = tmp_path / "seat.toml"
+        path.write_text(text.replace("natural_frequency_hz = 5.0", 'natural_frequency_hz = "5 Hz"', 1))
+        args = ["wz", "--seat", str(path), "--index", "nva", "--speeds", "100"]
+    assert run_main(cli, args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err, err

@@ -37,7 +37,7 @@ Examples
 >>> number(True, "carbody_mass", "kg")
 Traceback (most recent call last):
 ...
-railride.errors.InputError: carbody_mass = True kg is invalid: allowed is a number (not true/false)
+railride.errors.InputError: carbody_mass = True is invalid: allowed is a number [kg] (not true/false)
 """
 
 from __future__ import annotations

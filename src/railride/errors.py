@@ -94,8 +94,45 @@ _DIMENSIONLESS = ("1", "-")
 tables)."""
 
 
+_RANGE_START = re.compile(r"(>|<|=|!|between\b|at most\b|at least\b|below\b|above\b|finite\b|within\b|from\b)")
+"""How an allowed range that names no kind of value begins (``"> 0 and at most 10000"``)."""
+
+
+def _is_number(value):
+    """Whether a value shown in a message reads as a number a unit may follow (``2.5``, ``x = 33.2``, ``nan at
+    index 0``, ``[20, 30]``), not as text (a quoted string, true/false, None) or a description ending in a word (``a list``,
+    ``shape (3,)``, ``an integer of 1329 bits``)."""
+    if isinstance(value, (bool, _np_bool())):
+        return False
+    if isinstance(value, (int, float)):
+        return True
+    text = str(value).strip()
+    return not text.startswith(("'", '"')) and re.search(r"(\d|nan|inf)[)\]]?$", text) is not None
+
+
+def _np_bool():
+    """numpy's bool type when numpy is imported (this module does not import it), else bool."""
+    numpy = sys.modules.get("numpy")
+    return numpy.bool_ if numpy is not None else bool
+
+
+def _allowed_with_unit(allowed, unit):
+    """``allowed`` naming ``unit`` once: after its word "number", or before a bare range; an ``allowed`` that is
+    neither (a shape, a column name, a choice) is kept as it is, the unit being no part of it."""
+    m = re.search(r"\bnumbers?\b", allowed)
+    if m:
+        return f"{allowed[:m.end()]} [{unit}]{allowed[m.end():]}"
+    if _RANGE_START.match(allowed):
+        return f"a number [{unit}] {allowed}"
+    return allowed
+
+
 def invalid(field, value, unit, allowed, cls=InputError):
     """Build the one-line error for ``field = value unit``.
+
+    A value that is not a number (text, a quoted string, a description such as ``shape (3,)``) is shown
+    without the unit, which goes with what is allowed instead when that is a number or a range:
+    ``cg_height = '2081 mm' is invalid: allowed is a number [m] (not text in quotes)``.
 
     Parameters
     ----------
@@ -118,9 +155,13 @@ def invalid(field, value, unit, allowed, cls=InputError):
     --------
     >>> str(invalid("speed", -5.0, "km/h", "> 0"))
     'speed = -5.0 km/h is invalid: allowed is > 0'
+    >>> str(invalid("natural_frequency_hz", repr("5 Hz"), "Hz", "> 0 and at most 10000"))
+    "natural_frequency_hz = '5 Hz' is invalid: allowed is a number [Hz] > 0 and at most 10000"
     """
-    value = shorten(value)
     unit = "" if unit in _DIMENSIONLESS else unit
+    if unit and not _is_number(value):
+        value, allowed, unit = shorten(value), _allowed_with_unit(str(allowed), unit), ""
+    value = shorten(value)
     shown = f"{value} {unit}".rstrip() if unit else f"{value}"
     return cls(f"{field} = {shown} is invalid: allowed is {allowed}")
 

@@ -290,7 +290,7 @@ BAD_ARGS = {
     "speed-zero": (["wz", "--speeds", "0"], "speed = 0.0 km/h"),
     "speed-negative": (["psd", "--speed", "-10"], "speed = -10.0 km/h"),
     "speed-nan": (["frf", "--speed", "nan"], "not NaN"),
-    "speed-text": (["psd", "--speed", "fast"], "speed = 'fast' km/h"),
+    "speed-text": (["psd", "--speed", "fast"], "speed = 'fast' is invalid: allowed is a number [km/h]"),
     "speed-range-inverted": (["wz", "--speeds", "200:100:10"], "b >= a"),
     "grid-empty": (["psd", "--speed", "100", "--fmin", "5", "--fmax", "5"], "fmax = 5.0 Hz"),
     "grid-inverted": (["frf", "--speed", "100", "--fmin", "10", "--fmax", "1"], "fmax = 1.0 Hz"),

@@ -49,7 +49,7 @@ def test_table_csv_and_plot(capsys, tmp_path):
                             "coordinate of the case: wheelset.y, wheelset.yaw"),
     (["--simulate", "170", "--initial", "wheel.y=0.001"], "initial = 'wheel.y' is invalid"),
     (["--simulate", "170", "--initial", "wheelset.y"], "--initial = 'wheelset.y' is invalid"),
-    (["--simulate", "170", "--initial", "wheelset.y=x"], "--initial wheelset.y = 'x' m or rad is invalid"),
+    (["--simulate", "170", "--initial", "wheelset.y=x"], "--initial wheelset.y = 'x' is invalid: allowed is a number [m or rad]"),
     (["--simulate", "0", "--initial", "wheelset.y=0.001"], "speed = 0"),
     (["--simulate", "170", "--initial", "wheelset.y=0.001", "--conicity", "0.1"], "not with --conicity"),
     (["--simulate", "170", "--initial", "wheelset.y=0.001", "--duration", "0.2"],

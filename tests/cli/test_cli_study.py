@@ -149,7 +149,7 @@ def test_optimize_json(capsys):
 
 @pytest.mark.parametrize("args,needle", [
     (["--vary", "primary_damping"], "NAME=LOW:HIGH"),
-    (["--vary", "primary_damping=1:x"], "--vary primary_damping = 'x' N s/m is invalid: allowed is a number"),
+    (["--vary", "primary_damping=1:x"], "--vary primary_damping = 'x' is invalid: allowed is a number [N s/m]"),
     (["--vary", "primary_damping=1:2", "--vary", "primary_damping=1:3"], "twice"),
     (["--vary", "primary_damping=1e4:2e4", "--index", "en12299"], "index"),
     (["--vary", "primary_damping=1e4:2e4", "--speeds", "0"], "speed"),

@@ -148,7 +148,7 @@ def test_registry_knows_every_three_axis_index_and_the_planes():
 def test_bad_input_is_one_line():
     with pytest.raises(RailrideError, match="index = 'n_va' is invalid"):
         three_axis_indices(F, None, band(1, 2, 1e-3), band(1, 2, 1e-3), indices=("n_va",))
-    with pytest.raises(RailrideError, match=r"psd_z = None \(m/s\^2\)\^2/\(rad/s\) is invalid"):
+    with pytest.raises(RailrideError, match=r"psd_z = None is invalid"):
         three_axis_indices(F, None, band(1, 2, 1e-3), None)
     with pytest.raises(RailrideError, match="psd_x = shape"):
         three_axis_indices(F, np.zeros(3), band(1, 2, 1e-3), band(1, 2, 1e-3))

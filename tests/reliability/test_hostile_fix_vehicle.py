@@ -70,7 +70,7 @@ CASES = {
     "equipment-mass-subnormal": (EQUIPMENT + "mass = 5e-324\nfrequency = 8.0\ndamping_ratio = 0.1\n",
                                  "equipment.box.mass = 5e-324 kg", "normal float"),
     "equipment-mass-400-digits": (EQUIPMENT + f"mass = {HUGE}\nfrequency = 8.0\ndamping_ratio = 0.1\n",
-                                  "equipment.box.mass = an integer of 1329 bits kg"),
+                                  "equipment.box.mass = an integer of 1329 bits is invalid: allowed is a number [kg]"),
     "equipment-ratio-subnormal": (EQUIPMENT + "mass = 900.0\nfrequency = 8.0\ndamping_ratio = 5e-324\n",
                                   "equipment.box.damping_ratio = 5e-324", "normal float"),
     "equipment-ratio-huge": (EQUIPMENT + "mass = 900.0\nfrequency = 8.0\ndamping_ratio = 1e3\n",
@@ -82,9 +82,9 @@ CASES = {
     "equipment-pitch": (EQUIPMENT + "mass = 900.0\nstiffness = 1e6\ndamping = 0.0\npitch_inertia = 1.7e308\n"
                         "mounts = [4.0, 6.0]\n", "equipment.box.pitch_inertia = 1.7e+308 kg m^2"),
     "equipment-mount-text": (EQUIPMENT + "mass = 900.0\nstiffness = 1e6\ndamping = 0.0\npitch_inertia = 100.0\n"
-                             "mounts = [4.0, \"6\"]\n", "equipment.box.mounts = '6' m", "not text"),
+                             "mounts = [4.0, \"6\"]\n", "equipment.box.mounts = '6' is invalid: allowed is a number [m]", "not text"),
     "passenger-mass": (PASSENGER + "mass = 1.7e308\n", "passenger.mass = 1.7e+308 kg", "vehicle.passenger[1]"),
-    "passenger-mass-400-digits": (PASSENGER + f"mass = {HUGE}\n", "passenger.mass = an integer of 1329 bits kg"),
+    "passenger-mass-400-digits": (PASSENGER + f"mass = {HUGE}\n", "passenger.mass = an integer of 1329 bits is invalid: allowed is a number [kg]"),
     "passenger-masses": (PASSENGER + 'model = "custom"\nmasses = [5e-324]\nstiffnesses = [4e4]\ndampings = [900.0]\n',
                          "passenger.masses[1] = 5e-324 kg"),
     "passenger-masses-not-list": (PASSENGER + 'model = "custom"\nmasses = 50.0\nstiffnesses = [4e4]\n'
@@ -96,13 +96,14 @@ CASES = {
     "orifice-damping": ("[vehicle.secondary_air_spring]\nreservoir_stiffness = 6e5\norifice_damping = 1e300\n",
                         "vehicle.secondary_air_spring: orifice_damping = 1e+300 N s/m", "<= 1e+12 N s/m"),
     "reservoir-bool": ("[vehicle.primary_air_spring]\nreservoir_stiffness = true\norifice_damping = 1e4\n",
-                       "vehicle.primary_air_spring: reservoir_stiffness = True N/m", "not true/false)"),
+                       "vehicle.primary_air_spring: reservoir_stiffness = True is invalid: allowed is a number [N/m]",
+                       "not true/false)"),
     "main-stiffness-subnormal": ("[vehicle.secondary_air_spring]\nreservoir_stiffness = 6e5\norifice_damping = 3e4\n"
                                  "main_stiffness = 5e-324\n", "main_stiffness = 5e-324 N/m"),
     "series-stiffness": ("[vehicle.secondary_damper]\nseries_stiffness = 1e300\n", "series_stiffness = 1e+300 N/m",
                          "(or inf)"),
     "series-stiffness-400-digits": (f"[vehicle.primary_damper]\nseries_stiffness = {HUGE}\n",
-                                    "series_stiffness = an integer of 1329 bits N/m"),
+                                    "series_stiffness = an integer of 1329 bits is invalid: allowed is a number [N/m]"),
 }
 
 

@@ -66,9 +66,9 @@ def test_huge_integer_in_a_study(capsys, tmp_path, body, needle):
 # ----- bending_frequency with a zero length or a string mass; a subnormal mass ---------------------------
 @pytest.mark.parametrize("body,needle", [
     ("[vehicle]\ncarbody_length = 0\nbending_frequency = 8.0\n", "carbody_length = 0.0 m is invalid"),
-    ("[vehicle]\ncarbody_mass = \"x\"\nbending_frequency = 8.0\n", "carbody_mass = 'x' kg is invalid"),
+    ("[vehicle]\ncarbody_mass = \"x\"\nbending_frequency = 8.0\n", "carbody_mass = 'x' is invalid: allowed is a number [kg]"),
     ("[vehicle]\ncarbody_mass = 5e-320\n", "carbody_mass = 5e-320 kg is invalid: allowed is a normal float"),
-    ("[vehicle]\nbending_frequency = \"8\"\n", "bending_frequency = '8' Hz is invalid: allowed is a number"),
+    ("[vehicle]\nbending_frequency = \"8\"\n", "bending_frequency = '8' is invalid: allowed is a number [Hz]"),
 ], ids=["zero-length", "string-mass", "subnormal-mass", "string-frequency"])
 def test_vehicle_values_that_used_to_crash(capsys, tmp_path, body, needle):
     code, _, err = run(capsys, "modes", "--config", write(tmp_path, "v.toml", body))

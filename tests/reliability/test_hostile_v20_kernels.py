@@ -23,21 +23,23 @@ POSITIVE_REFUSED = {"true": (True, "not true/false"), "numpy-true": (np.True_, "
 
 @pytest.mark.parametrize("value, words", POSITIVE_REFUSED.values(), ids=POSITIVE_REFUSED)
 def test_positive_is_the_number_validator(value, words):
-    with pytest.raises(InputError, match=f"^fs = .* Hz is invalid: allowed is .*{words}"):
+    with pytest.raises(InputError, match=f"^fs = .* is invalid: allowed is .*{words}") as e:
         positive("fs", value, "Hz")
+    number_like = not isinstance(value, (bool, np.bool_, str))     # the unit after a number, else with the range
+    assert (" Hz is invalid" in str(e.value)) == number_like and (("[Hz]" in str(e.value)) != number_like)
 
 
 def test_a_record_sampling_rate_of_true_is_refused_by_name():
     """``float(True)`` is 1.0: the old check took it as 1 Hz; the validator refuses a boolean as such."""
-    with pytest.raises(InputError, match="fs = True Hz is invalid: allowed is a number"):
+    with pytest.raises(InputError, match="fs = True is invalid: allowed is a number \\[Hz\\]"):
         sperling_wz(RECORD, True)
 
 
 def test_analyze_zone_goes_through_the_validator():
     record = record_from_arrays({"az": RECORD}, 100.0, {"az": "z"})
-    with pytest.raises(InputError, match="zone = True s is invalid: allowed is a number"):
+    with pytest.raises(InputError, match="zone = True is invalid: allowed is a number \\[s\\]"):
         analyze_record(record, zone_s=True)
-    with pytest.raises(InputError, match="zone = '300' s is invalid: allowed is a number"):
+    with pytest.raises(InputError, match="zone = '300' is invalid: allowed is a number \\[s\\]"):
         analyze_record(record, zone_s="300")
 
 

@@ -31,11 +31,11 @@ def test_exclusive_boundaries_when_asked():
 
 
 @pytest.mark.parametrize("value,needle", [
-    (True, "x = True kg is invalid: allowed is a number (not true/false)"),
-    ("34000", "x = '34000' kg is invalid: allowed is a number (not text in quotes)"),
-    ([1.0], "x = a list kg is invalid: allowed is a number"),
-    (None, "x = 'None' kg is invalid: allowed is a number"),
-    (10**400, "x = an integer of 1329 bits kg is invalid: allowed is a number within the float range"),
+    (True, "x = True is invalid: allowed is a number [kg] (not true/false)"),
+    ("34000", "x = '34000' is invalid: allowed is a number [kg] (not text in quotes)"),
+    ([1.0], "x = a list is invalid: allowed is a number [kg]"),
+    (None, "x = 'None' is invalid: allowed is a number [kg]"),
+    (10**400, "x = an integer of 1329 bits is invalid: allowed is a number [kg] within the float range"),
     (float("nan"), "x = nan kg is invalid: allowed is a finite number (not NaN)"),
     (float("inf"), "x = inf kg is invalid: allowed is a finite number"),
     (5e-324, "x = 5e-324 kg is invalid: allowed is a normal float"),

@@ -240,7 +240,7 @@ def _karnopp():
                                         "wheelset.y, wheelset.yaw"),
     ({"initial": {"wheelset.y": 1.0}}, f"initial['wheelset.y'] = 1.0 m is invalid: allowed is a finite number >= "
                                        f"-{MAX_INITIAL:g} m and <= {MAX_INITIAL:g} m"),
-    ({"initial": {"wheelset.y": "0.001"}}, "initial['wheelset.y'] = '0.001' m is invalid: allowed is a number"),
+    ({"initial": {"wheelset.y": "0.001"}}, "initial['wheelset.y'] = '0.001' is invalid: allowed is a number [m]"),
     ({"initial": {"wheelset.y": 0.0}}, "initial = {'wheelset.y': 0.0} is invalid: allowed is at least one non-zero"),
     ({"initial": [0.001, 0.0]}, "initial = a list is invalid: allowed is a dict {coordinate: value}"),
     ({"initial_velocity": {"wheelset.yaw": 20.0}}, "initial_velocity['wheelset.yaw'] = 20.0 rad/s is invalid"),

@@ -67,7 +67,7 @@ def test_an_angle_psd_column_is_refused_naming_field_value_unit_and_allowed(tmp_
         read_psd_table(path)
     text = str(exc.value)
     field = "PSD column" + ("" if channel is None else f" of the {channel} channel")
-    assert f"{field} = '{column}' {ANGLE_PSD_COLUMNS[column]} is invalid: allowed is a length PSD column (" in text
+    assert f"{field} = '{column}' is invalid: allowed is a length PSD column (" in text
     assert all(c in text for c in PSD_UNITS) and "\n" not in text
     if channel in (None, "cross-level"):
         assert "height difference z_L - z_R in m: an angle spectrum times (2b)^2 (b = 0.75 m" in text

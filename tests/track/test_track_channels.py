@@ -275,7 +275,7 @@ def test_any_values_round_trip_to_a_rounding():
 
 @pytest.mark.parametrize("call, match", [
     (lambda: rails_to_channels([0.0, 1e-3], [0.0], [0.0, 0.0], [0.0, 0.0]),
-     r"^z_right = an array of shape \(1,\) m is invalid: allowed is the shape of z_left, \(2,\)$"),
+     r"^z_right = an array of shape \(1,\) is invalid: allowed is the shape of z_left, \(2,\)$"),
     (lambda: channels_to_rails(0.0, float("nan"), 0.0, 0.0),
      r"^alignment = nan at index 0 m is invalid: allowed is finite values$"),
     (lambda: cross_level_angle(1e-3, 0.0), r"^half_contact_distance = 0\.0 m is invalid"),

@@ -124,7 +124,7 @@ def _frequencies(frequency_hz):
         raise invalid("frequency_hz", f"an array of shape {f.shape}", "Hz", "a 1-D array of frequencies")
     bad = np.flatnonzero(~np.isfinite(f) | (f < 0))
     if bad.size:
-        raise invalid("frequency_hz", f"{f[bad[0]]:g} at index {int(bad[0])}", "Hz", "finite frequencies >= 0")
+        raise invalid("frequency_hz", f"{f[bad[0]]:g} Hz at index {int(bad[0])}", "", "finite frequencies >= 0")
     return f
 
 

@@ -245,7 +245,7 @@ def check_search(vehicle, position_step_m, passenger_area=None):
     try:
         step = float(position_step_m)
     except (TypeError, ValueError):
-        raise invalid("position step", repr(position_step_m), "", "a finite number > 0 [m]") from None
+        raise invalid("position step", repr(position_step_m), "m", "a finite number > 0") from None
     if not math.isfinite(step) or step <= 0:
         raise invalid("position step", position_step_m, "m", "a finite number > 0")
     length = vehicle.carbody_length
