@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from .errors import invalid
 from .units import unit_text
 
-__all__ = ["Quantity", "lookup", "significant"]
+__all__ = ["POSITION_DECIMALS", "Quantity", "lookup", "output_position", "significant"]
 
 
 @dataclass(frozen=True)
@@ -132,3 +132,38 @@ def significant(value, digits=3):
     text = format(v, f"#.{digits}g")
     mantissa, e, exponent = text.partition("e")
     return mantissa.rstrip(".") + e + exponent
+
+
+POSITION_DECIMALS = 9
+"""Decimals [m] a carbody position is written with in tables and JSON (1 nm: the round-off of a position
+computed from the vehicle's lengths, 3.6999999999999993 for 3.7, is not written)."""
+
+
+def output_position(x):
+    """A carbody position [m] as tables and JSON give it: rounded to :data:`POSITION_DECIMALS` decimals.
+
+    Only the written value is rounded; the computation keeps every digit.
+
+    Parameters
+    ----------
+    x : float or array_like or None
+        Position(s) [m]; None is kept (a row without a position).
+
+    Returns
+    -------
+    float or ndarray or None
+
+    Examples
+    --------
+    >>> output_position(26.4 / 2 - 9.5)
+    3.7
+    >>> output_position([0.1 + 0.2, 1.0]).tolist()
+    [0.3, 1.0]
+    """
+    if x is None:
+        return None
+    if isinstance(x, (int, float)) or getattr(x, "ndim", 1) == 0:
+        return round(float(x), POSITION_DECIMALS) + 0.0
+    import numpy as np
+
+    return np.round(np.asarray(x, dtype=float), POSITION_DECIMALS) + 0.0

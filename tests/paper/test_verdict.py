@@ -1,5 +1,6 @@
 """The vehicle verdict: maxima over speed per point and index, their ratings, the worst carbody position."""
 
+import io
 import json
 
 import numpy as np
@@ -302,3 +303,23 @@ def test_the_lateral_wz_lines_differ_from_the_vertical_ones_and_say_lateral():
         q = "wz_rq_y" if " RQ " in ln.get_label() else "wz_rc_y"
         np.testing.assert_array_equal(ln.get_ydata(), v.position_max[:, v.indices.index(q)])
     assert len({to_hex(ln.get_color()) for ln in curves.values()}) == 4
+
+
+def test_positions_are_written_to_the_nanometre_and_computed_with_every_digit(tmp_path, capsys):
+    """B2 lies at 3.6999999999999993 m as computed from the coach's lengths (resolve_point keeps it); ``report
+    --csv``, verdict.json and ``map --json`` write 3.7."""
+    from railride.model.points import resolve_point
+
+    b2 = resolve_point(PAPER_VEHICLE, "B2")[1]
+    assert b2 != 3.7 and abs(b2 - 3.7) < 1e-12
+    assert run_main(cli, ["report", "--out", str(tmp_path / "r"), "--speeds", "100", "--position-step", "4",
+                          "--csv"]) == 0
+    table = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert set(table[table.point == "B2"].x_m) == {3.7}
+    rows = json.loads((tmp_path / "r" / "verdict.json").read_text())["rows"]
+    assert {r["x_m"] for r in rows if r["point"] == "B2"} == {3.7}
+    assert "3.69999" not in (tmp_path / "r" / "verdict.csv").read_text()
+    v = vehicle_verdict(PAPER_VEHICLE, speeds_kmh=[100.0], position_step_m=4.0)
+    assert {r["x_m"] for r in v.rows if r["point"] == "B2"} == {b2}                  # the verdict's own value
+    assert run_main(cli, ["map", "--out", str(tmp_path / "m"), "--speeds", "100", "--step", "4", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["points"]["B2"] == 3.7

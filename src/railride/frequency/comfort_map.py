@@ -45,6 +45,7 @@ from ..comfort.sperling import WZ_EXPONENTS
 from ..errors import invalid
 from ..model.assembly import assemble
 from ..model.points import point_rows, resolve_point
+from ..quantities import output_position
 from ..units import DIMENSIONLESS, unit_text
 from .lateral_sweep import LATERAL_QUANTITIES, lateral_indices
 from .solvers import make_solver
@@ -133,7 +134,7 @@ class ComfortMap:
         """Per speed: the worst position, its value, and the value at each named point (DataFrame)."""
         import pandas as pd
 
-        columns = {"speed_kmh": self.speeds_kmh, "worst_position_m": self.worst_positions_m,
+        columns = {"speed_kmh": self.speeds_kmh, "worst_position_m": output_position(self.worst_positions_m),
                    f"worst_{self.column}": self.worst_values}
         columns.update({f"{self.column}_at_{name}": v for name, v in self.point_values.items()})
         return pd.DataFrame(columns)                 # in one go: column by column fragments the frame
@@ -144,7 +145,7 @@ class ComfortMap:
 
         nv, nx = self.values.shape
         return pd.DataFrame({"speed_kmh": np.repeat(self.speeds_kmh, nx),
-                             "position_m": np.tile(self.positions_m, nv),
+                             "position_m": np.tile(output_position(self.positions_m), nv),
                              self.column: self.values.ravel()})
 
     def to_dict(self, files=None, folder=None):
@@ -167,8 +168,9 @@ class ComfortMap:
         v, x, value = self.worst_cell
         worst = self.worst_table()
         out = {"index": self.index, "unit": self.unit, "track": self.track, "method": self.method,
-               "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size), "points": self.points,
-               "worst": {"speed_kmh": v, "position_m": x, "value": value}}
+               "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size),
+               "points": {k: output_position(p) for k, p in self.points.items()},
+               "worst": {"speed_kmh": v, "position_m": output_position(x), "value": value}}
         if "lateral_channels" in self.extra:
             out["lateral_channels"] = self.extra["lateral_channels"]
         if "seat" in self.extra:

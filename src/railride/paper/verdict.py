@@ -32,7 +32,7 @@ import numpy as np
 from ..comfort.indices import INDICES as REGISTRY
 from ..frequency.sweep import ALL_QUANTITIES, SweepEngine
 from ..model.points import resolve_point
-from ..quantities import significant
+from ..quantities import output_position, significant
 from ..track import track_spectrum
 from ..units import DIMENSIONLESS
 
@@ -149,15 +149,15 @@ class Verdict:
         """The rows as a :class:`pandas.DataFrame` (``verdict.csv``); the worst rows give the range searched."""
         import pandas as pd
 
-        return pd.DataFrame(list(self.rows), columns=["point", "x_m", "index", "unit", "max", "speed_kmh_at_max",
-                                                      "rating", "scale", "searched_from_m", "searched_to_m",
-                                                      "searched"])
+        return pd.DataFrame([_output_row(r) for r in self.rows],
+                            columns=["point", "x_m", "index", "unit", "max", "speed_kmh_at_max", "rating", "scale",
+                                     "searched_from_m", "searched_to_m", "searched"])
 
     def positions_to_pandas(self):
         """Maximum over the screening speeds at each position: ``x_m`` and one column per index."""
         import pandas as pd
 
-        return pd.DataFrame({"x_m": self.positions_m,
+        return pd.DataFrame({"x_m": output_position(self.positions_m),
                              **{f"max_{q}": self.position_max[:, k] for k, q in enumerate(self.indices)}})
 
     def worst(self, index):
@@ -189,13 +189,23 @@ class Verdict:
                                "n": int(self.speeds_kmh.size)},
                 "indices": {q: {"label": INDICES[q].label, "unit": INDICES[q].unit, "scale": INDICES[q].scale}
                             for q in self.indices},
-                "rows": [{k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in r.items()}
-                         for r in self.rows],
-                "positions": {"x_m": self.positions_m.tolist(),
-                              "searched_m": [float(v) for v in self.search_range_m], "searched": self.search_range,
+                "rows": [{k: (float(v) if isinstance(v, (float, np.floating)) else v)
+                          for k, v in _output_row(r).items()} for r in self.rows],
+                "positions": {"x_m": output_position(self.positions_m).tolist(),
+                              "searched_m": [output_position(v) for v in self.search_range_m],
+                              "searched": self.search_range,
                               "screen_speed_step_kmh": float(np.diff(self.screen_speeds_kmh[:2])[0])
                               if self.screen_speeds_kmh.size > 1 else None,
                               **{f"max_{q}": self.position_max[:, k].tolist() for k, q in enumerate(self.indices)}}}
+
+
+_POSITION_KEYS = ("x_m", "searched_from_m", "searched_to_m")
+
+
+def _output_row(row):
+    """A verdict row as tables and JSON give it: its positions rounded (:func:`railride.quantities.output_position`:
+    B2's 3.6999999999999993 m is written 3.7)."""
+    return {k: (output_position(v) if k in _POSITION_KEYS else v) for k, v in row.items()}
 
 
 def _seats(vehicle):
