@@ -1,5 +1,6 @@
 """The vehicle verdict: maxima over speed per point and index, their ratings, the worst carbody position."""
 
+import io
 import json
 
 import numpy as np
@@ -142,6 +143,20 @@ def test_cli_report_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert "position step" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("args, said", [(["--speeds", "490"], "critical speed"),
+                                        (["--position-step", "0"], "position step"),
+                                        (["--position-step", "0.001"], "at most 1000 positions")],
+                         ids=["unstable-speed", "zero-step", "too-many-positions"])
+def test_cli_report_refusal_leaves_no_folder(tmp_path, capsys, args, said):
+    """A refusal, before the work (the position step) or during it (a speed above the lateral critical speed),
+    leaves no output folder behind, as ``railride map`` does."""
+    out = tmp_path / "new" / "rep"
+    assert run_main(cli, ["report", "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and said in err
+    assert not (tmp_path / "new").exists()
+
+
 def test_seats_of_a_described_vehicle_are_verdict_points():
     from railride.model.vehicle import Passenger, Vehicle
 
@@ -198,6 +213,45 @@ def test_a_lateral_vehicle_gets_the_lateral_verdict_beside_the_vertical_one():
     assert vehicle_verdict(coach, track="fra-4", speeds_kmh=speeds, position_step_m=4.0).indices == vertical.indices
 
 
+def test_the_report_names_the_lateral_channels_as_wz_does(tmp_path, capsys):
+    """stdout, verdict.json and index.html of ``railride report`` name the lateral channels in the sweep's words
+    (``SpeedSweep.extra["lateral_channels"]`` of ``railride wz``), before the lateral rows."""
+    from railride.frequency.sweep import speed_sweep
+    from railride.vehicle_file import preset
+
+    want = speed_sweep(preset("paper-lateral"), [120.0], ["M"], indices=["wz_rq_y"]).extra["lateral_channels"]
+    assert "erri-high" in want
+    out = tmp_path / "rep"
+    assert run_main(cli, ["report", "--out", str(out), "--speeds", "100:200:100", "--position-step", "4"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    head = f"  lateral plane (floor accelerations, g*phi included; {want}):"
+    assert head in lines and lines[lines.index(head) + 1].startswith("  Wz RQ lateral: ")
+    data = json.loads((out / "verdict.json").read_text())
+    assert data["lateral_channels"] == want and "lateral_left_out" not in data
+    assert f"on {want}." in (out / "index.html").read_text(encoding="utf-8")
+
+
+def test_a_track_without_lateral_channels_says_the_lateral_verdict_is_left_out(tmp_path, capsys):
+    """``railride report --track fra-1``: one note on stderr (as ``railride wz --index all``), verdict.json and the
+    page say why; the verdict is the vertical one."""
+    from railride.frequency.lateral import lateral_left_out
+
+    why = lateral_left_out("fra-1")
+    assert why.startswith("track fra-1 has no alignment and cross-level")
+    out = tmp_path / "rep"
+    assert run_main(cli, ["report", "--out", str(out), "--track", "fra-1", "--speeds", "100:200:100",
+                          "--position-step", "4"]) == 0
+    got = capsys.readouterr()
+    assert got.err == f"the lateral verdict is left out: {why}\n"
+    assert "Wz RQ lateral" not in got.out and "lateral plane" not in got.out
+    data = json.loads((out / "verdict.json").read_text())
+    assert data["lateral_left_out"] == why and "lateral_channels" not in data
+    assert not any(q.endswith("_y") or q in ("nmv", "nvd", "a_v") for q in data["indices"])
+    assert f"left out: {why}." in (out / "index.html").read_text(encoding="utf-8")
+    assert run_main(cli, ["wz", "--track", "fra-1", "--index", "all", "--speeds", "100"]) == 0
+    assert capsys.readouterr().err == f"the lateral indices are left out: {why}\n"
+
+
 def test_the_verdict_report_is_the_verdict_and_refuses_a_foreign_file_before_the_work(tmp_path, verdict):
     out = tmp_path / "rep"
     got, files = write_verdict_report(out, PAPER_VEHICLE, "low", SPEEDS, 0.5, "test", command="railride reproduce")
@@ -226,3 +280,46 @@ def test_the_printed_maxima_have_three_significant_figures_and_the_json_every_di
     labels = [t.get_text() for t in verdict.plot().get_legend().get_texts() if t.get_text().startswith("worst")]
     assert labels == [f"worst {q[3:5].upper()}: {significant(verdict.worst(q)['max'])} at x = "
                       f"{verdict.worst(q)['x_m']:.4g} m" for q in verdict.indices if q in ("wz_rq", "wz_rc")]
+
+
+def test_the_lateral_wz_lines_differ_from_the_vertical_ones_and_say_lateral():
+    """verdict_positions.png of a lateral verdict: each lateral Wz curve is labelled "lateral" and differs from
+    every vertical one in colour (RQ also in its dashes); the curves are the verdict's maxima along the carbody."""
+    from matplotlib.colors import to_hex
+
+    from railride.vehicle_file import preset
+
+    v = vehicle_verdict(preset("paper-lateral"), speeds_kmh=[120.0, 200.0], position_step_m=4.0)
+    ax = v.plot()
+    curves = {ln.get_label(): ln for ln in ax.get_lines() if ln.get_label().startswith("max ")}
+    vertical = [ln for k, ln in curves.items() if "lateral" not in k]
+    lateral = [ln for k, ln in curves.items() if "lateral" in k]
+    assert len(vertical) == 2 and [ln.get_label() for ln in lateral] == [
+        "max $W_z$ RQ lateral over speed", "max $W_z$ RC lateral over speed"]
+    assert lateral[0].get_linestyle() == "-." and {ln.get_linestyle() for ln in vertical} == {"-", "--"}
+    for ln in lateral:
+        for other in vertical:
+            assert to_hex(ln.get_color()) != to_hex(other.get_color())
+        q = "wz_rq_y" if " RQ " in ln.get_label() else "wz_rc_y"
+        np.testing.assert_array_equal(ln.get_ydata(), v.position_max[:, v.indices.index(q)])
+    assert len({to_hex(ln.get_color()) for ln in curves.values()}) == 4
+
+
+def test_positions_are_written_to_the_nanometre_and_computed_with_every_digit(tmp_path, capsys):
+    """B2 lies at 3.6999999999999993 m as computed from the coach's lengths (resolve_point keeps it); ``report
+    --csv``, verdict.json and ``map --json`` write 3.7."""
+    from railride.model.points import resolve_point
+
+    b2 = resolve_point(PAPER_VEHICLE, "B2")[1]
+    assert b2 != 3.7 and abs(b2 - 3.7) < 1e-12
+    assert run_main(cli, ["report", "--out", str(tmp_path / "r"), "--speeds", "100", "--position-step", "4",
+                          "--csv"]) == 0
+    table = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert set(table[table.point == "B2"].x_m) == {3.7}
+    rows = json.loads((tmp_path / "r" / "verdict.json").read_text())["rows"]
+    assert {r["x_m"] for r in rows if r["point"] == "B2"} == {3.7}
+    assert "3.69999" not in (tmp_path / "r" / "verdict.csv").read_text()
+    v = vehicle_verdict(PAPER_VEHICLE, speeds_kmh=[100.0], position_step_m=4.0)
+    assert {r["x_m"] for r in v.rows if r["point"] == "B2"} == {b2}                  # the verdict's own value
+    assert run_main(cli, ["map", "--out", str(tmp_path / "m"), "--speeds", "100", "--step", "4", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["points"]["B2"] == 3.7

@@ -45,6 +45,7 @@ from ..comfort.sperling import WZ_EXPONENTS
 from ..errors import invalid
 from ..model.assembly import assemble
 from ..model.points import point_rows, resolve_point
+from ..quantities import output_position
 from ..units import DIMENSIONLESS, unit_text
 from .lateral_sweep import LATERAL_QUANTITIES, lateral_indices
 from .solvers import make_solver
@@ -91,7 +92,9 @@ class ComfortMap:
         Track spectrum name and Wz form.
     bending_frequency_hz : float
     extra : dict
-        ``{"solver": ..., "n_frequencies": ...}`` and, for ``nva``, ``"seat"`` (the seat's description).
+        ``{"solver": ..., "n_frequencies": ...}``; for a lateral index (and ``nva``), ``"lateral_channels"`` (the
+        track's lateral channels in words, as ``railride wz`` says them); for ``nva``, ``"seat"`` (the seat's
+        description).
     """
 
     speeds_kmh: np.ndarray
@@ -131,7 +134,7 @@ class ComfortMap:
         """Per speed: the worst position, its value, and the value at each named point (DataFrame)."""
         import pandas as pd
 
-        columns = {"speed_kmh": self.speeds_kmh, "worst_position_m": self.worst_positions_m,
+        columns = {"speed_kmh": self.speeds_kmh, "worst_position_m": output_position(self.worst_positions_m),
                    f"worst_{self.column}": self.worst_values}
         columns.update({f"{self.column}_at_{name}": v for name, v in self.point_values.items()})
         return pd.DataFrame(columns)                 # in one go: column by column fragments the frame
@@ -142,7 +145,7 @@ class ComfortMap:
 
         nv, nx = self.values.shape
         return pd.DataFrame({"speed_kmh": np.repeat(self.speeds_kmh, nx),
-                             "position_m": np.tile(self.positions_m, nv),
+                             "position_m": np.tile(output_position(self.positions_m), nv),
                              self.column: self.values.ravel()})
 
     def to_dict(self, files=None, folder=None):
@@ -165,8 +168,11 @@ class ComfortMap:
         v, x, value = self.worst_cell
         worst = self.worst_table()
         out = {"index": self.index, "unit": self.unit, "track": self.track, "method": self.method,
-               "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size), "points": self.points,
-               "worst": {"speed_kmh": v, "position_m": x, "value": value}}
+               "positions": int(self.positions_m.size), "speeds": int(self.speeds_kmh.size),
+               "points": {k: output_position(p) for k, p in self.points.items()},
+               "worst": {"speed_kmh": v, "position_m": output_position(x), "value": value}}
+        if "lateral_channels" in self.extra:
+            out["lateral_channels"] = self.extra["lateral_channels"]
         if "seat" in self.extra:
             out["seat"] = self.extra["seat"]
         if files is not None:
@@ -180,7 +186,8 @@ class ComfortMap:
         return out
 
     def summary_lines(self, files=(), folder=None):
-        """What ``railride map`` prints: the worst cell (with the files written) and the named points' positions.
+        """What ``railride map`` prints: the worst cell (with the files written), the named points' positions and,
+        for a lateral index, the track's lateral channels.
 
         Parameters
         ----------
@@ -199,6 +206,8 @@ class ComfortMap:
                 f"{self.speeds_kmh.size} speeds, track {self.track}: worst {value:.4g} at x = {x:.4g} m, "
                 f"{v:g} km/h{wrote}",
                 "named points: " + ", ".join(f"{k} x = {p:.4g} m" for k, p in self.points.items())] + \
+            ([f"lateral plane (floor accelerations, g*phi included; {self.extra['lateral_channels']})"]
+             if "lateral_channels" in self.extra else []) + \
             ([f"{self.extra['seat']}, standing on the floor at each position"] if "seat" in self.extra else [])
 
     def to_xarray(self):
@@ -357,7 +366,10 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
         spots = [f"x={float(x)!r}" for x in xs] + [f"x={x!r}" for x in named.values()]
         values, n_freq = lateral_indices(params, eng.speeds_kmh, spots, track, eng.method, (q,), seat=seat)
         values = values[q]
-        extra = {"solver": "lateral", "n_frequencies": n_freq, **({"seat": seat.describe()} if q in SEATED else {})}
+        from .lateral import lateral_channels_text
+
+        extra = {"solver": "lateral", "n_frequencies": n_freq, "lateral_channels": lateral_channels_text(track),
+                 **({"seat": seat.describe()} if q in SEATED else {})}
         return ComfortMap(eng.speeds_kmh.copy(), xs, values[:, :xs.size], q, comfort_index(q).unit, named,
                           {k: values[:, xs.size + i] for i, k in enumerate(named)}, eng.track.name, eng.method,
                           params.bending_frequency, extra)

@@ -228,13 +228,17 @@ def verdict_html(verdict, files=("verdict.csv", "verdict.json", "verdict_positio
         lines.append(f"<tr><th>{_esc(INDICES[q].label)}{unit}{scale}</th>{''.join(cells)}</tr>")
     step = np.diff(verdict.positions_m[:2])[0] if verdict.positions_m.size > 1 else 0.0
     links = ", ".join(f'<a href="{_esc(n)}">{_esc(n)}</a>' for n in files)
+    lateral = (f'<p class="meta">Lateral indices: the lateral plane (floor accelerations, g*phi included) on '
+               f"{_esc(verdict.lateral_channels)}.</p>" if verdict.lateral_channels else "") + (
+        f'<p class="meta">The lateral verdict is left out: {_esc(verdict.lateral_left_out)}.</p>'
+        if verdict.lateral_left_out else "")
     return (f'<section id="verdict" data-kind="verdict"><h2>Verdict for this vehicle</h2>'
             f'<p class="meta">Maximum over {v[0]:g}–{v[-1]:g} km/h ({v.size} speeds; track {_esc(verdict.track)}; '
             f"Wz {_esc(verdict.method)} form, as <code>railride wz</code>), the speed where it occurs and "
             f"its rating, at M, B1, B2 and at the worst of {verdict.positions_m.size} carbody positions "
             f"{step:g} m apart over {_esc(verdict.search_text)}"
             f" (screened every {np.diff(verdict.screen_speeds_kmh[:2])[0] if verdict.screen_speeds_kmh.size > 1 else 0:g} km/h, "
-            f"then on the full speed grid).</p>"
+            f"then on the full speed grid).</p>{lateral}"
             f'<table class="data verdict">{head}{"".join(lines)}</table>'
             + (f'<p class="meta">* at the highest speed computed, {v[-1]:g} km/h: the maximum may lie above it.</p>'
                if top else "")
@@ -267,7 +271,8 @@ def verdict_page(verdict, source, files=("verdict.csv", "verdict.json", "verdict
             f"and findings for this vehicle: <code>{_esc(command)}</code>.</p>")
     named = [r["point"] for r in verdict.rows if r["index"] == verdict.indices[0] and not r["point"].startswith("worst")]
     seats = " and the seats" if any(p.lower().startswith("seat:") for p in named) else ""
-    lateral = ", vertical (thick) and lateral (thin)" if "wz_rq_y" in verdict.indices else ""
+    lateral = ("; the lateral Wz RQ (green, dash-dotted) and RC (orange, dash-dot-dotted)"
+               if "wz_rq_y" in verdict.indices else "")
     figure = (f'<figure><img src="{_esc(image)}" alt="max Wz over speed along the carbody" width="650">'
               f"<figcaption>Maximum of Wz RQ (solid) and RC (dashed) over the speeds at each screened carbody "
               f"position{lateral}; dots: the worst positions; dotted lines: M, B1, B2{seats}.</figcaption></figure>"
@@ -325,9 +330,10 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
                          command="railride reproduce"):
     """``railride report``: the vehicle's verdict, its data files, its figure and ``index.html`` in ``out_dir``.
 
-    The folder is checked (``OutputWriter.preflight``: a file railride did not write is never replaced)
-    before the verdict is computed; the files (``railride.paper.verdict.VERDICT_FILES``,
-    ``verdict_positions.png``, ``index.html``) are written together at the end.
+    The position step and the passenger area are checked, then the folder (``OutputWriter.preflight``: a file
+    railride did not write is never replaced), before the verdict is computed; the files
+    (``railride.paper.verdict.VERDICT_FILES``, ``verdict_positions.png``, ``index.html``) are written together
+    at the end. A refusal or failure on the way removes the folder if this call created it.
 
     Parameters
     ----------
@@ -353,14 +359,18 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
     (Verdict, list of str)
         The verdict and the names of the files written.
     """
-    from ..io.outputs import OutputWriter
-    from .verdict import VERDICT_FILES, vehicle_verdict, write_verdict
+    from ..io.outputs import OutputWriter, check_folder
+    from .verdict import VERDICT_FILES, check_search, vehicle_verdict, write_verdict
 
-    writer = OutputWriter(out_dir)
-    writer.preflight([*VERDICT_FILES, "verdict_positions.png", "index.html"])
-    verdict = vehicle_verdict(vehicle, track, speeds_kmh, position_step_m=position_step_m, source=source,
-                              passenger_area=passenger_area)
-    write_verdict(writer, verdict)
-    writer.add_figure("verdict_positions.png", verdict.plot(), dpi=150)
-    writer.add("index.html", verdict_page(verdict, source, image="verdict_positions.png", command=command).encode("utf-8"))
-    return verdict, writer.commit()
+    check_search(vehicle, position_step_m, passenger_area)
+    check_folder(out_dir, "--out folder")
+    with OutputWriter(out_dir) as writer:       # a refusal or failure from here on removes a folder it created
+        writer.preflight([*VERDICT_FILES, "verdict_positions.png", "index.html"])
+        verdict = vehicle_verdict(vehicle, track, speeds_kmh, position_step_m=position_step_m, source=source,
+                                  passenger_area=passenger_area)
+        write_verdict(writer, verdict)
+        writer.add_figure("verdict_positions.png", verdict.plot(), dpi=150)
+        writer.add("index.html", verdict_page(verdict, source, image="verdict_positions.png",
+                                              command=command).encode("utf-8"))
+        files = writer.commit()
+    return verdict, files

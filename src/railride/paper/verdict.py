@@ -32,11 +32,11 @@ import numpy as np
 from ..comfort.indices import INDICES as REGISTRY
 from ..frequency.sweep import ALL_QUANTITIES, SweepEngine
 from ..model.points import resolve_point
-from ..quantities import significant
+from ..quantities import output_position, significant
 from ..track import track_spectrum
 from ..units import DIMENSIONLESS
 
-__all__ = ["INDICES", "LATERAL_VERDICT", "MAX_POSITIONS", "VERDICT_FILES", "Verdict", "vehicle_verdict", "verdict_lines", "verdict_csv",
+__all__ = ["INDICES", "LATERAL_VERDICT", "MAX_POSITIONS", "VERDICT_FILES", "Verdict", "check_search", "vehicle_verdict", "verdict_lines", "verdict_csv",
            "verdict_json", "write_verdict"]
 
 MAX_POSITIONS = 1000
@@ -64,17 +64,17 @@ def _available():
 
 
 def _lateral_available(vehicle, track):
-    """The lateral verdict's indices, or none: no lateral set, or a track without lateral channels."""
-    from ..frequency.lateral import LATERAL_CHANNELS, channel_spectra
+    """``(indices, channels, left_out)``: the lateral verdict's indices and the track's lateral channels in words,
+    or no index and why (no lateral set: ``""``; a track without lateral channels: the reason)."""
+    from ..frequency.lateral import lateral_channels_text, lateral_left_out
     from ..model.vehicle import as_vehicle
 
     if as_vehicle(vehicle).lateral is None:
-        return ()
-    try:
-        channel_spectra(track, LATERAL_CHANNELS)
-    except ValueError:
-        return ()
-    return LATERAL_VERDICT
+        return (), "", ""
+    why = lateral_left_out(track)
+    if why is not None:
+        return (), "", why
+    return LATERAL_VERDICT, lateral_channels_text(track), ""
 
 
 @dataclass(frozen=True)
@@ -107,6 +107,13 @@ class Verdict:
         The carbody range searched for the worst position [m from the rear end].
     search_range : {"passenger_area", "carbody"}
         Where that range comes from: ``[vehicle] passenger_area``, or the whole carbody (the default).
+    lateral_channels : str
+        The track's lateral channels the lateral verdict is computed on, in words (``railride wz``'s wording:
+        ``"alignment erri-high (one-sided reading), cross-level erri-high (one-sided reading)"``); empty
+        without a lateral verdict.
+    lateral_left_out : str
+        Why a vehicle with a lateral set has no lateral verdict (the track has no alignment and cross-level);
+        empty otherwise.
     """
 
     source: str
@@ -120,6 +127,8 @@ class Verdict:
     screen_speeds_kmh: np.ndarray
     search_range_m: tuple = (0.0, math.inf)
     search_range: str = "carbody"
+    lateral_channels: str = ""
+    lateral_left_out: str = ""
 
     @property
     def search_text(self):
@@ -140,15 +149,15 @@ class Verdict:
         """The rows as a :class:`pandas.DataFrame` (``verdict.csv``); the worst rows give the range searched."""
         import pandas as pd
 
-        return pd.DataFrame(list(self.rows), columns=["point", "x_m", "index", "unit", "max", "speed_kmh_at_max",
-                                                      "rating", "scale", "searched_from_m", "searched_to_m",
-                                                      "searched"])
+        return pd.DataFrame([_output_row(r) for r in self.rows],
+                            columns=["point", "x_m", "index", "unit", "max", "speed_kmh_at_max", "rating", "scale",
+                                     "searched_from_m", "searched_to_m", "searched"])
 
     def positions_to_pandas(self):
         """Maximum over the screening speeds at each position: ``x_m`` and one column per index."""
         import pandas as pd
 
-        return pd.DataFrame({"x_m": self.positions_m,
+        return pd.DataFrame({"x_m": output_position(self.positions_m),
                              **{f"max_{q}": self.position_max[:, k] for k, q in enumerate(self.indices)}})
 
     def worst(self, index):
@@ -173,18 +182,30 @@ class Verdict:
 
     def to_dict(self):
         """JSON-able summary (``verdict.json``)."""
-        return {"source": self.source, "track": self.track, "method": self.method,
+        lateral = ({"lateral_channels": self.lateral_channels} if self.lateral_channels else {}) | (
+            {"lateral_left_out": self.lateral_left_out} if self.lateral_left_out else {})
+        return {"source": self.source, "track": self.track, **lateral, "method": self.method,
                 "speeds_kmh": {"min": float(self.speeds_kmh[0]), "max": float(self.speeds_kmh[-1]),
                                "n": int(self.speeds_kmh.size)},
                 "indices": {q: {"label": INDICES[q].label, "unit": INDICES[q].unit, "scale": INDICES[q].scale}
                             for q in self.indices},
-                "rows": [{k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in r.items()}
-                         for r in self.rows],
-                "positions": {"x_m": self.positions_m.tolist(),
-                              "searched_m": [float(v) for v in self.search_range_m], "searched": self.search_range,
+                "rows": [{k: (float(v) if isinstance(v, (float, np.floating)) else v)
+                          for k, v in _output_row(r).items()} for r in self.rows],
+                "positions": {"x_m": output_position(self.positions_m).tolist(),
+                              "searched_m": [output_position(v) for v in self.search_range_m],
+                              "searched": self.search_range,
                               "screen_speed_step_kmh": float(np.diff(self.screen_speeds_kmh[:2])[0])
                               if self.screen_speeds_kmh.size > 1 else None,
                               **{f"max_{q}": self.position_max[:, k].tolist() for k, q in enumerate(self.indices)}}}
+
+
+_POSITION_KEYS = ("x_m", "searched_from_m", "searched_to_m")
+
+
+def _output_row(row):
+    """A verdict row as tables and JSON give it: its positions rounded (:func:`railride.quantities.output_position`:
+    B2's 3.6999999999999993 m is written 3.7)."""
+    return {k: (output_position(v) if k in _POSITION_KEYS else v) for k, v in row.items()}
 
 
 def _seats(vehicle):
@@ -199,6 +220,50 @@ def _positions(start, end, step):
     if end - xs[-1] > 1e-9:
         xs = np.append(xs, end)
     return np.round(xs, 9)
+
+
+def check_search(vehicle, position_step_m, passenger_area=None):
+    """The position step and the carbody range a verdict searches, checked (before any work or output).
+
+    Parameters
+    ----------
+    vehicle : Vehicle or VehicleParameters
+    position_step_m : float
+        Spacing of the carbody positions screened [m]: finite, > 0, at most :data:`MAX_POSITIONS` positions.
+    passenger_area : (float, float), optional
+        Carbody range searched [m from the rear end]; default the whole carbody.
+
+    Returns
+    -------
+    (float, (float, float))
+        The step [m] and the range ``(x0, x1)`` [m].
+
+    Raises
+    ------
+    InputError
+        One line naming the value and what is allowed.
+
+    Examples
+    --------
+    >>> from railride import PAPER_VEHICLE
+    >>> check_search(PAPER_VEHICLE, 0.5)
+    (0.5, (0.0, 26.4))
+    """
+    from ..config import check_passenger_area
+    from ..errors import InputError, invalid
+
+    try:
+        step = float(position_step_m)
+    except (TypeError, ValueError):
+        raise invalid("position step", repr(position_step_m), "m", "a finite number > 0") from None
+    if not math.isfinite(step) or step <= 0:
+        raise invalid("position step", position_step_m, "m", "a finite number > 0")
+    length = vehicle.carbody_length
+    x0, x1 = (0.0, length) if passenger_area is None else check_passenger_area(passenger_area, length, InputError)
+    if (x1 - x0) / step > MAX_POSITIONS:
+        raise invalid("position step", step, "m", f">= {(x1 - x0) / MAX_POSITIONS:.4g} m (at most "
+                      f"{MAX_POSITIONS} positions along the {x1 - x0:g} m searched, {x0:g}-{x1:g} m)")
+    return step, (x0, x1)
 
 
 def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", position_step_m=0.25, screen_kmh=5.0,
@@ -238,21 +303,9 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     >>> str(row.rating), float(row.speed_kmh_at_max)
     ('good', 80.0)
     """
-    from ..errors import invalid
-
     speeds = np.arange(20.0, 250.0 + 1e-9, 1.0) if speeds_kmh is None else np.asarray(speeds_kmh, dtype=float)
-    from ..config import check_passenger_area
-    from ..errors import InputError
-
-    step = float(position_step_m)
-    if not math.isfinite(step) or step <= 0:
-        raise invalid("position step", position_step_m, "m", "a finite number > 0")
-    length = vehicle.carbody_length
+    step, (x0, x1) = check_search(vehicle, position_step_m, passenger_area)
     search = "carbody" if passenger_area is None else "passenger_area"
-    x0, x1 = (0.0, length) if passenger_area is None else check_passenger_area(passenger_area, length, InputError)
-    if (x1 - x0) / step > MAX_POSITIONS:
-        raise invalid("position step", step, "m", f">= {(x1 - x0) / MAX_POSITIONS:.4g} m (at most "
-                      f"{MAX_POSITIONS} positions along the {x1 - x0:g} m searched, {x0:g}-{x1:g} m)")
     indices = _available()
     spec = track_spectrum(track)
     xs = _positions(x0, x1, step)
@@ -261,7 +314,7 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     screen = speeds[::stride]
     if screen[-1] != speeds[-1]:
         screen = np.append(screen, speeds[-1])
-    lateral = _lateral_available(vehicle, track)
+    lateral, channels, left_out = _lateral_available(vehicle, track)
     scan = SweepEngine(screen, [f"x={x:.9g}" for x in xs], spec, method, indices).evaluate(vehicle)[0]
     if lateral:                                 # the lateral plane takes every channel of the track given
         scan = np.concatenate([scan, SweepEngine(screen, [f"x={x:.9g}" for x in xs], track, method,
@@ -299,11 +352,12 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
         x = float(xs[worst[k]])
         rows.append(row(f"worst x={x:g}", x, k, q))
     return Verdict(source, spec.name, method, speeds, tuple(indices) + lateral, tuple(rows), xs, position_max,
-                   screen, (x0, x1), search)
+                   screen, (x0, x1), search, channels, left_out)
 
 
 def verdict_lines(verdict):
-    """A few lines for the terminal: per index the maxima at M, B1, B2 and the worst position.
+    """A few lines for the terminal: per index the maxima at M, B1, B2 and the worst position; before the
+    lateral indices, the track's lateral channels (``Verdict.lateral_channels``).
 
     Each maximum is printed to three significant figures (:func:`railride.quantities.significant`:
     ``2.50``, ``0.160``); the JSON and CSV keep every digit.
@@ -322,6 +376,8 @@ def verdict_lines(verdict):
            f"worst position searched over {verdict.search_text}"]
     top = False
     for q in verdict.indices:
+        if q == LATERAL_VERDICT[0] and verdict.lateral_channels:
+            out.append(f"  lateral plane (floor accelerations, g*phi included; {verdict.lateral_channels}):")
         parts = []
         for r in verdict.rows:
             if r["index"] != q:
