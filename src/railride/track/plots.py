@@ -87,8 +87,9 @@ LEVEL_MARGIN = 1e-2
 
 
 def level_colours(names):
-    """One colour per level name, :data:`LEVEL_COLOURS` in the library's order of the names (others after):
-    a figure whose panels draw different levels gives each level the colour of the figure's whole set.
+    """One colour per level name, :data:`LEVEL_COLOURS` in the order the names first appear: a figure whose panels
+    draw different levels gives each level the colour of the figure's whole set (the panels list the levels in
+    the library's order, :func:`railride.track.geometry.comparison_levels`).
 
     Parameters
     ----------
@@ -98,18 +99,14 @@ def level_colours(names):
     Returns
     -------
     dict of str to str
-        In the library's order.
+        In the order of first appearance.
 
     Examples
     --------
-    >>> level_colours(["fra-5", "erri-low", "fra-5"])
-    {'erri-low': 'C1', 'fra-5': 'C2'}
+    >>> level_colours(["erri-low", "fra-5", "erri-low", "fra-6"])
+    {'erri-low': 'C1', 'fra-5': 'C2', 'fra-6': 'C3'}
     """
-    from .spectra import spectrum_names
-
-    names = list(dict.fromkeys(names))
-    library = spectrum_names()
-    order = [n for n in library if n in names] + [n for n in names if n not in library]
+    order = list(dict.fromkeys(names))
     return {n: LEVEL_COLOURS[k % len(LEVEL_COLOURS)] for k, n in enumerate(order)}
 
 
