@@ -323,3 +323,39 @@ def test_positions_are_written_to_the_nanometre_and_computed_with_every_digit(tm
     assert {r["x_m"] for r in v.rows if r["point"] == "B2"} == {b2}                  # the verdict's own value
     assert run_main(cli, ["map", "--out", str(tmp_path / "m"), "--speeds", "100", "--step", "4", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["points"]["B2"] == 3.7
+
+
+def test_a_seat_adds_n_va_to_the_lateral_verdict_as_the_sweep_gives_it(tmp_path, capsys):
+    """``railride report --seat FILE``: N_VA's maxima at M, B1, B2 are the sweep's with the same seat, its worst
+    position at least theirs; stdout, verdict.json and the page name the seat; without a lateral verdict the seat
+    is refused in one line and no folder is left."""
+    from pathlib import Path
+
+    from railride.comfort.seat import read_seat
+    from railride.frequency.sweep import speed_sweep
+    from railride.paper.verdict import vehicle_verdict
+    from railride.vehicle_file import preset
+
+    seat_file = Path(__file__).resolve().parents[2] / "examples" / "seat.toml"
+    seat, coach, speeds = read_seat(seat_file), preset("paper-lateral"), [100.0, 200.0]
+    v = vehicle_verdict(coach, speeds_kmh=speeds, position_step_m=4.0, seat=seat)
+    assert v.indices[-1] == "nva" and v.seat == seat.describe()
+    s = speed_sweep(coach, speeds, ["M", "B1", "B2"], indices=["nva"], seat=seat)
+    for k, p in enumerate(("M", "B1", "B2")):
+        r = next(r for r in v.rows if r["index"] == "nva" and r["point"] == p)
+        assert r["max"] == pytest.approx(float(s.indices["nva"][:, k].max()), rel=1e-12)
+    assert v.worst("nva")["max"] >= max(r["max"] for r in v.rows if r["index"] == "nva")
+    out = tmp_path / "rep"
+    assert run_main(cli, ["report", "--out", str(out), "--speeds", "100:200:100", "--position-step", "4", "--seat",
+                          str(seat_file)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    head = f"  seated ({seat.describe()}; the seat on the floor at each point, not loading it):"
+    assert head in lines and lines[lines.index(head) + 1].startswith("  N_VA: M ")
+    assert json.loads((out / "verdict.json").read_text())["seat"] == seat.describe()
+    assert "N_VA (seated): " in (out / "index.html").read_text(encoding="utf-8")
+    code = run_main(cli, ["report", "--out", str(tmp_path / "no"), "--track", "fra-1", "--speeds", "100",
+                          "--seat", str(seat_file)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and not (tmp_path / "no").exists()
+    assert "seat = 'illustrative cushioned seat' is invalid: allowed is a vehicle with a lateral set on a track " \
+           "with alignment and cross-level" in err

@@ -12,7 +12,9 @@ from .types import (
     dpi_option,
     format_options,
     integer_type,
+    load_seat,
     number_type,
+    seat_option,
     speeds_option,
     track_option,
 )
@@ -60,8 +62,10 @@ def reproduce_cmd(out_dir, formats, config_path, dpi, jobs):
               show_default=True,
               help="Spacing of the carbody positions searched for the worst one [m].")
 @track_option
+@seat_option("Seat transmissibility TOML (as for railride wz): EN 12299's seated N_VA joins the lateral verdict, "
+             "the seat standing on the floor at each point.")
 @format_options
-def report_cmd(config_path, out_dir, speeds, position_step, track, as_json, as_csv):
+def report_cmd(config_path, out_dir, speeds, position_step, track, seat_path, as_json, as_csv):
     """The vehicle's ride verdict: per point and index the maximum over speed, its speed and rating, the worst position.
 
     Writes verdict.csv, verdict.json, verdict_positions.csv, verdict_positions.png
@@ -72,12 +76,13 @@ def report_cmd(config_path, out_dir, speeds, position_step, track, as_json, as_c
     from ..paper.verdict import verdict_lines
 
     cfg = load_config(config_path, None, track)
+    seat = load_seat(seat_path, [])
     source = f"--config {config_path}" if config_path else _PAPER_SOURCE + (
         " with railride's built-in lateral set (railride params --preset paper-lateral)"
         if cfg.vehicle.lateral is not None else "")
     command = f"railride reproduce --config {config_path}" if config_path else "railride reproduce"
     verdict, files = write_verdict_report(out_dir, cfg.vehicle, cfg.track, speeds, position_step, source,
-                                          cfg.passenger_area, command)
+                                          cfg.passenger_area, command, seat)
     if verdict.lateral_left_out:
         note(f"the lateral verdict is left out: {verdict.lateral_left_out}")
     if as_json or as_csv:

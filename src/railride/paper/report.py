@@ -231,7 +231,9 @@ def verdict_html(verdict, files=("verdict.csv", "verdict.json", "verdict_positio
     lateral = (f'<p class="meta">Lateral indices: the lateral plane (floor accelerations, g*phi included) on '
                f"{_esc(verdict.lateral_channels)}.</p>" if verdict.lateral_channels else "") + (
         f'<p class="meta">The lateral verdict is left out: {_esc(verdict.lateral_left_out)}.</p>'
-        if verdict.lateral_left_out else "")
+        if verdict.lateral_left_out else "") + (
+        f'<p class="meta">N_VA (seated): {_esc(verdict.seat)}; the seat on the floor at each point, not loading '
+        f"it.</p>" if verdict.seat else "")
     return (f'<section id="verdict" data-kind="verdict"><h2>Verdict for this vehicle</h2>'
             f'<p class="meta">Maximum over {v[0]:g}–{v[-1]:g} km/h ({v.size} speeds; track {_esc(verdict.track)}; '
             f"Wz {_esc(verdict.method)} form, as <code>railride wz</code>), the speed where it occurs and "
@@ -327,7 +329,7 @@ def report_html(items, meta, verdict=None):
 
 
 def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.25, source="", passenger_area=None,
-                         command="railride reproduce"):
+                         command="railride reproduce", seat=None):
     """``railride report``: the vehicle's verdict, its data files, its figure and ``index.html`` in ``out_dir``.
 
     The position step and the passenger area are checked, then the folder (``OutputWriter.preflight``: a file
@@ -353,6 +355,8 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
         The carbody span passengers occupy [m] (``railride.paper.verdict.vehicle_verdict``).
     command : str
         The command that writes the paper's figures and findings for this vehicle, shown on the page.
+    seat : SeatTransmissibility, optional
+        A seat: N_VA joins the lateral verdict (``railride.paper.verdict.vehicle_verdict``).
 
     Returns
     -------
@@ -367,7 +371,7 @@ def write_verdict_report(out_dir, vehicle, track, speeds_kmh, position_step_m=0.
     with OutputWriter(out_dir) as writer:       # a refusal or failure from here on removes a folder it created
         writer.preflight([*VERDICT_FILES, "verdict_positions.png", "index.html"])
         verdict = vehicle_verdict(vehicle, track, speeds_kmh, position_step_m=position_step_m, source=source,
-                                  passenger_area=passenger_area)
+                                  passenger_area=passenger_area, seat=seat)
         write_verdict(writer, verdict)
         writer.add_figure("verdict_positions.png", verdict.plot(), dpi=150)
         writer.add("index.html", verdict_page(verdict, source, image="verdict_positions.png",

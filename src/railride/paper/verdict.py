@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..comfort.indices import INDICES as REGISTRY
+from ..comfort.indices import SEATED
 from ..frequency.sweep import ALL_QUANTITIES, SweepEngine
 from ..model.points import resolve_point
 from ..quantities import output_position, significant
@@ -47,9 +48,9 @@ VERDICT_FILES = ("verdict.csv", "verdict.json", "verdict_positions.csv")
 
 
 INDICES = {q: REGISTRY[q] for q in ("wz_rq", "wz_rc", "nmv_z", "cc_z", "a_w", "rms",
-                                    "wz_rq_y", "wz_rc_y", "nmv", "nvd", "a_v")}
+                                    "wz_rq_y", "wz_rc_y", "nmv", "nvd", "a_v", *SEATED)}
 """Every index the verdict knows (:data:`railride.comfort.indices.INDICES`: label, unit, rating scale), in the
-order reported; it reports those the engine evaluates (:data:`railride.frequency.sweep.ALL_QUANTITIES`; the EN 12299 / ISO 2631-1
+order reported (N_VA with a seat only); it reports those the engine evaluates (:data:`railride.frequency.sweep.ALL_QUANTITIES`; the EN 12299 / ISO 2631-1
 indices from the PSDs, :mod:`railride.comfort.predicted`)."""
 
 
@@ -114,6 +115,8 @@ class Verdict:
     lateral_left_out : str
         Why a vehicle with a lateral set has no lateral verdict (the track has no alignment and cross-level);
         empty otherwise.
+    seat : str
+        The seat N_VA is rated through (``SeatTransmissibility.describe``); empty without one.
     """
 
     source: str
@@ -129,6 +132,7 @@ class Verdict:
     search_range: str = "carbody"
     lateral_channels: str = ""
     lateral_left_out: str = ""
+    seat: str = ""
 
     @property
     def search_text(self):
@@ -183,7 +187,8 @@ class Verdict:
     def to_dict(self):
         """JSON-able summary (``verdict.json``)."""
         lateral = ({"lateral_channels": self.lateral_channels} if self.lateral_channels else {}) | (
-            {"lateral_left_out": self.lateral_left_out} if self.lateral_left_out else {})
+            {"lateral_left_out": self.lateral_left_out} if self.lateral_left_out else {}) | (
+            {"seat": self.seat} if self.seat else {})
         return {"source": self.source, "track": self.track, **lateral, "method": self.method,
                 "speeds_kmh": {"min": float(self.speeds_kmh[0]), "max": float(self.speeds_kmh[-1]),
                                "n": int(self.speeds_kmh.size)},
@@ -267,7 +272,7 @@ def check_search(vehicle, position_step_m, passenger_area=None):
 
 
 def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", position_step_m=0.25, screen_kmh=5.0,
-                    source="", passenger_area=None):
+                    source="", passenger_area=None, seat=None):
     """The verdict for ``vehicle``: per point and index, max over speed, its speed, its rating; the worst position.
 
     Parameters
@@ -290,6 +295,10 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     passenger_area : (float, float), optional
         Carbody range ``(x0, x1)`` [m from the rear end], ``0 <= x0 < x1 <= carbody_length``,
         searched for the worst position (``[vehicle] passenger_area``); default the whole carbody.
+    seat : SeatTransmissibility, optional
+        A seat standing on the floor (:class:`railride.comfort.seat.SeatTransmissibility`): EN 12299's seated
+        N_VA joins the lateral verdict, at M, B1, B2 and its worst position (a vehicle with a lateral set on a
+        track with lateral channels; otherwise one line says why).
 
     Returns
     -------
@@ -315,10 +324,19 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     if screen[-1] != speeds[-1]:
         screen = np.append(screen, speeds[-1])
     lateral, channels, left_out = _lateral_available(vehicle, track)
+    if seat is not None:
+        if not lateral:
+            from ..errors import invalid
+
+            why = left_out or ("the vehicle has no lateral set ([lateral.*] sections; railride params --preset "
+                               "paper-lateral prints one)")
+            raise invalid("seat", repr(seat.name), "", f"a vehicle with a lateral set on a track with alignment and "
+                          f"cross-level: N_VA needs the seat pan's lateral acceleration ({why})")
+        lateral = lateral + SEATED
     scan = SweepEngine(screen, [f"x={x:.9g}" for x in xs], spec, method, indices).evaluate(vehicle)[0]
     if lateral:                                 # the lateral plane takes every channel of the track given
         scan = np.concatenate([scan, SweepEngine(screen, [f"x={x:.9g}" for x in xs], track, method,
-                                                 lateral).evaluate(vehicle)[0]], axis=2)
+                                                 lateral, seat=seat).evaluate(vehicle)[0]], axis=2)
     position_max = scan.max(axis=0)                                            # (nx, nq)
     worst = [int(np.argmax(position_max[:, k])) for k in range(len(indices) + len(lateral))]
     named = ["M", "B1", "B2"] + _seats(vehicle)
@@ -327,7 +345,7 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
     values = SweepEngine(speeds, points, spec, method, indices).evaluate(vehicle)[0]   # (nv, npts, nq)
     if lateral:                                 # floor points only: a seat's lateral values are not computed
         floor = [p for p in points if not p.lower().startswith("seat:")]
-        side = SweepEngine(speeds, floor, track, method, lateral).evaluate(vehicle)[0]
+        side = SweepEngine(speeds, floor, track, method, lateral, seat=seat).evaluate(vehicle)[0]
         full = np.full(values.shape[:2] + (len(lateral),), np.nan)
         full[:, [points.index(p) for p in floor]] = side
         values = np.concatenate([values, full], axis=2)
@@ -352,7 +370,7 @@ def vehicle_verdict(vehicle, track="low", speeds_kmh=None, method="paper", posit
         x = float(xs[worst[k]])
         rows.append(row(f"worst x={x:g}", x, k, q))
     return Verdict(source, spec.name, method, speeds, tuple(indices) + lateral, tuple(rows), xs, position_max,
-                   screen, (x0, x1), search, channels, left_out)
+                   screen, (x0, x1), search, channels, left_out, seat.describe() if seat is not None else "")
 
 
 def verdict_lines(verdict):
@@ -378,6 +396,8 @@ def verdict_lines(verdict):
     for q in verdict.indices:
         if q == LATERAL_VERDICT[0] and verdict.lateral_channels:
             out.append(f"  lateral plane (floor accelerations, g*phi included; {verdict.lateral_channels}):")
+        if q in SEATED and verdict.seat:
+            out.append(f"  seated ({verdict.seat}; the seat on the floor at each point, not loading it):")
         parts = []
         for r in verdict.rows:
             if r["index"] != q:
