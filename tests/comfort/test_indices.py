@@ -145,3 +145,17 @@ def test_the_standards_modules_read_their_scales_from_the_registry():
 def test_axis_labels_render_the_unit():
     assert axis_label("wz_rq") == "Sperling $W_z$ RQ [-]"
     assert axis_label("rms_m_s2") == "r.m.s. acceleration [m/s$^2$]"
+
+
+@pytest.mark.parametrize("name, allowed, message", [
+    ("nva", ("nmv", "nvd"), r"^index = 'nva' is invalid: allowed is nmv, nvd \(nva: it needs a seat transmissibility, "
+                            r"seat=\)$"),
+    ("nvb", ("nmv", "nvd"), r"^index = 'nvb' is invalid: allowed is nmv, nvd$"),
+], ids=["seated", "unknown"])
+def test_an_index_not_allowed_is_one_line_and_a_seated_one_says_it_needs_a_seat(name, allowed, message):
+    from railride.comfort.indices import require_allowed
+    from railride.errors import RailrideError
+
+    require_allowed("nmv", allowed)
+    with pytest.raises(RailrideError, match=message):
+        require_allowed(name, allowed)

@@ -24,7 +24,8 @@ from ..quantities import Quantity, lookup
 from ..units import ACCELERATION, DIMENSIONLESS
 
 __all__ = ["RatingScale", "ComfortIndex", "WzForm", "RIDE_QUALITY", "RIDE_COMFORT", "MEAN_COMFORT", "MEAN_COMFORT_FULL", "INDICES",
-           "WZ_FORMS", "ALIASES", "VERTICAL", "LATERAL", "SEATED", "comfort_index", "index_units", "axis_label"]
+           "WZ_FORMS", "ALIASES", "VERTICAL", "LATERAL", "SEATED", "comfort_index", "require_allowed", "index_units",
+           "axis_label"]
 
 
 @dataclass(frozen=True)
@@ -237,6 +238,37 @@ engines of the floor (:data:`VERTICAL`, :data:`LATERAL`) do not evaluate them;
 
 ALIASES = {"rq": "wz_rq", "rc": "wz_rc"}
 """Short names an objective or an option may use for an index."""
+
+
+def require_allowed(name, allowed, field="index", seated=SEATED):
+    """Refuse ``name`` in one line unless it is among ``allowed``; a seated name (``nva`` and N_VA's terms) that
+    is not allowed is said to need a seat (the engines allow it only with ``seat=``).
+
+    Parameters
+    ----------
+    name : str
+        The index asked (lower case).
+    allowed : sequence of str
+        What this call evaluates.
+    field : str
+        The field named in the refusal.
+    seated : sequence of str
+        The names that need a seat.
+
+    Raises
+    ------
+    InputError
+        ``index = 'nva' is invalid: allowed is ... (nva: it needs a seat transmissibility, seat=)``.
+
+    Examples
+    --------
+    >>> require_allowed("nmv", ("nmv", "nvd"))
+    """
+    if name not in allowed:
+        from ..errors import invalid
+
+        why = f" ({name}: it needs a seat transmissibility, seat=)" if name in seated else ""
+        raise invalid(field, repr(name), "", ", ".join(allowed) + why)
 
 
 def comfort_index(name):

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..comfort.indices import SEATED, comfort_index
+from ..comfort.indices import SEATED, comfort_index, require_allowed
 from ..comfort.predicted import (
     indices_from_moments,
     weighting_power,
@@ -346,10 +346,7 @@ def comfort_map(params, speeds_kmh, index="nmv_z", positions_m=None, step_m=MAP_
     ((2, 28), ['B1', 'B2', 'M'])
     """
     q = str(index).lower()
-    allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
-    if q not in allowed:
-        why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
-        raise invalid("index", repr(index), "", ", ".join(allowed) + why)
+    require_allowed(q, ALL_QUANTITIES + (SEATED if seat is not None else ()))
     labels, named_x, named_rows = point_rows(params, list(points)) if len(points) else ((), (), None)
     named = dict(zip(labels, (float(x) for x in named_x)))
     if positions_m is None:

@@ -36,7 +36,7 @@ from functools import lru_cache
 import numpy as np
 
 from .._validate import speeds_to_ms
-from ..comfort.indices import LATERAL
+from ..comfort.indices import LATERAL, require_allowed
 from ..comfort.predicted import IntervalKernel
 from ..comfort.sperling import sperling_rc_y, sperling_rq_y, wz_kernel
 from ..comfort.three_axis import SEATED_TERMS, THREE_AXIS_INDICES, seated_comfort, three_axis_indices
@@ -219,11 +219,8 @@ def lateral_indices(vehicle, speeds_kmh, points, track="low", method="paper", qu
     (['nmv', 'wz_rq_y'], (1, 1))
     """
     names = tuple(str(q).lower() for q in quantities)
-    allowed = LATERAL_QUANTITIES + (SEATED_TERMS if seat is not None else ())
     for q in names:
-        if q not in allowed:
-            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED_TERMS else ""
-            raise invalid("index", repr(q), "", ", ".join(allowed) + why)
+        require_allowed(q, LATERAL_QUANTITIES + (SEATED_TERMS if seat is not None else ()), seated=SEATED_TERMS)
     if not names:
         return {}, 0
     system = _lateral(vehicle, names[0])

@@ -26,7 +26,7 @@ import numpy as np
 from .._validate import speeds_to_ms, validate_speeds
 from ..caching import BoundedCache
 from ..comfort.indices import LATERAL as LATERAL_QUANTITIES
-from ..comfort.indices import SEATED, WZ_FORMS, comfort_index
+from ..comfort.indices import SEATED, WZ_FORMS, comfort_index, require_allowed
 from ..comfort.predicted import (
     INDICES,
     IntervalKernel,
@@ -396,11 +396,8 @@ def _check_common(speeds_kmh, points, track, method, quantities, solver, seat=No
     qs = tuple(str(q).lower() for q in quantities)
     if not qs:
         raise invalid("quantities", "[]", "", f"one or more of {', '.join(ALL_QUANTITIES)}")
-    allowed = ALL_QUANTITIES + (SEATED if seat is not None else ())
     for q in qs:
-        if q not in allowed:
-            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
-            raise invalid("quantity", repr(q), "", ", ".join(allowed) + why)
+        require_allowed(q, ALL_QUANTITIES + (SEATED if seat is not None else ()), "quantity")
     pts = tuple(points)
     if not pts:
         raise invalid("points", "[]", "", "one or more of M, B1, B2, x=METRES")
@@ -789,10 +786,7 @@ def speed_sweep(params, speeds_kmh, points=("M", "B1", "B2"), track="low", metho
     (True, 'modal')
     """
     extra = tuple(str(q).lower() for q in indices)
-    allowed = INDICES + LATERAL_QUANTITIES + (SEATED if seat is not None else ())
     for q in extra:
-        if q not in allowed:
-            why = f" ({q}: it needs a seat transmissibility, seat=)" if q in SEATED else ""
-            raise invalid("index", repr(q), "", ", ".join(allowed) + why)
+        require_allowed(q, INDICES + LATERAL_QUANTITIES + (SEATED if seat is not None else ()))
     return SweepEngine(speeds_kmh, points, track, method, QUANTITIES + extra, solver=engine, seat=seat).sweep(
         params, frequency_hz, damped)
